@@ -1,0 +1,84 @@
+"""Camera and target descriptions (SPEC §2), as typed configs with their pixel maths.
+
+Both dataclasses load from YAML through ``pydrake.common.yaml.yaml_load_typed``.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+
+def _standard_target_points() -> list[list[float]]:
+    # SPEC §2: the corners of a 0.5 m square in z = 0, and two points out of the plane.
+    return [
+        [0.25, 0.25, 0.0],
+        [-0.25, 0.25, 0.0],
+        [-0.25, -0.25, 0.0],
+        [0.25, -0.25, 0.0],
+        [0.125, 0.0, 0.05],
+        [-0.125, 0.125, -0.05],
+    ]
+
+
+@dc.dataclass
+class PinholeCamera:
+    """Pinhole intrinsics of SPEC §2 (f = 8 mm with 10 µm pixels, 1024 × 1024 image)."""
+
+    # Focal length in pixels (f / pixel pitch).
+    focal_px: float = 800.0
+    # Principal point (c_u, c_v) in pixels.
+    principal_point_px: list[float] = dc.field(default_factory=lambda: [512.0, 512.0])
+    # Image size (width, height) in pixels; the finite image is [0, width] × [0, height].
+    image_size_px: list[float] = dc.field(default_factory=lambda: [1024.0, 1024.0])
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first invalid field."""
+        values = [self.focal_px, *self.principal_point_px, *self.image_size_px]
+        if len(self.principal_point_px) != 2 or len(self.image_size_px) != 2:
+            raise ValueError("camera: principal_point_px and image_size_px need 2 values each")
+        if not np.all(np.isfinite(values)):
+            raise ValueError("camera: every intrinsic must be finite")
+        if self.focal_px <= 0 or min(self.image_size_px) <= 0:
+            raise ValueError("camera: focal_px and image_size_px must be positive")
+
+    @property
+    def K(self) -> np.ndarray:
+        """The 3×3 camera matrix."""
+        c_u, c_v = self.principal_point_px
+        return np.array([[self.focal_px, 0.0, c_u], [0.0, self.focal_px, c_v], [0.0, 0.0, 1.0]])
+
+    def pixels(self, xy: np.ndarray) -> np.ndarray:
+        """u = f·x + c_u, v = f·y + c_v for normalised points (N×2) → (N×2) (SPEC §1)."""
+        return xy * self.focal_px + np.asarray(self.principal_point_px)
+
+    def normalised(self, uv: np.ndarray) -> np.ndarray:
+        """Inverse of ``pixels``."""
+        return (uv - np.asarray(self.principal_point_px)) / self.focal_px
+
+    def inside_image(self, uv: np.ndarray) -> bool:
+        """Whether every pixel point (N×2) lies in the finite image [0, w] × [0, h]."""
+        width, height = self.image_size_px
+        u, v = uv[:, 0], uv[:, 1]
+        return bool(np.all((u >= 0.0) & (u <= width) & (v >= 0.0) & (v <= height)))
+
+
+@dc.dataclass
+class Target:
+    """The observed points, in the object frame O, in metres (SPEC §2 standard target)."""
+
+    points_O: list[list[float]] = dc.field(default_factory=_standard_target_points)
+
+    def validate(self) -> None:
+        """Raise ValueError unless there is at least one finite 3-D point."""
+        points = np.asarray(self.points_O, dtype=float)
+        if points.ndim != 2 or points.shape[1] != 3 or len(points) == 0:
+            raise ValueError("target: points_O must be a non-empty list of [x, y, z] points")
+        if not np.all(np.isfinite(points)):
+            raise ValueError("target: every point coordinate must be finite")
+
+    @property
+    def p_OP(self) -> np.ndarray:
+        """The points as an N×3 array."""
+        return np.asarray(self.points_O, dtype=float)

@@ -1,0 +1,138 @@
+"""The typed configuration of one run: the ``Scenario`` dataclass and its YAML loader.
+
+Defaults are SPEC §2's standard set-up. Layering follows Drake's idiom: defaults, then a YAML
+file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_typed``.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+from pathlib import Path
+
+from pydrake.common.schema import Transform
+from pydrake.common.yaml import yaml_load_typed
+from pydrake.math import RigidTransform
+from pydrake.systems.analysis import SimulatorConfig
+
+from drake_vs.camera import PinholeCamera, Target
+from drake_vs.tasks import check_task
+
+IMAGE_PLANES = ("task", "finite", "infinite")
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot be run; the message names the offending field."""
+
+
+def default_simulator_config() -> SimulatorConfig:
+    """SPEC §2: Dormand–Prince 5(4) (like Simulink's ode45), max step 0.1 s, accuracy 1e-4."""
+    return SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.1, accuracy=1e-4)
+
+
+def default_X_OD() -> Transform:
+    """SPEC §2 goal: fronto-parallel, 1.5 m from the target, optical axis through its origin."""
+    return Transform(translation=[0.0, 0.0, -1.5])
+
+
+@dc.dataclass
+class Scenario:
+    """Everything that defines one servoing run (SPEC §2, §5, §6)."""
+
+    # Control law: a name in drake_vs.methods.METHODS.
+    method: str = "shortest-path"
+    # Task (SPEC §6) and its amount, in the task's unit (degrees or metres).
+    task: str = "general-motion"
+    amount: float = 40.0
+    # λ, 1/s, for every axis of the law.
+    gain: float = 1.0
+    camera: PinholeCamera = dc.field(default_factory=PinholeCamera)
+    target: Target = dc.field(default_factory=Target)
+    # Goal pose of the camera in the target frame O; W = O (SPEC §2).
+    X_OD: Transform = dc.field(default_factory=default_X_OD)
+    # "task" uses the task's image plane (SPEC §6); "finite" or "infinite" overrides it.
+    image_plane: str = "task"
+    # Simulated horizon, s.
+    horizon_s: float = 30.0
+    # Convergence: mean pixel distance to the goal features below this, px.
+    convergence_px: float = 1.0
+    # End the run when it converges (SPEC §2); False runs on to the horizon.
+    stop_at_convergence: bool = True
+    # "diverged" once the camera is farther from the target than this × the goal distance.
+    divergence_factor: float = 100.0
+    # The integrator (Drake's SimulatorConfig; runge_kutta5 as SPEC §2).
+    simulator_config: SimulatorConfig = dc.field(default_factory=default_simulator_config)
+
+    def goal_pose(self) -> RigidTransform:
+        """X_OD as a RigidTransform."""
+        return self.X_OD.GetDeterministicValue()
+
+    def infinite_image_plane(self) -> bool:
+        """Whether leaving the finite image is allowed to continue the run."""
+        if self.image_plane == "task":
+            from drake_vs.tasks import TASKS
+
+            return TASKS[self.task].infinite_image_plane
+        return self.image_plane == "infinite"
+
+    def validate(self) -> None:
+        """Raise ConfigError naming the first invalid field."""
+        from drake_vs.methods import METHODS
+
+        if self.method not in METHODS:
+            raise ConfigError(f"unknown method {self.method!r}; choose one of: "
+                              + ", ".join(METHODS))
+        try:
+            check_task(self.task, float(self.amount))
+            self.camera.validate()
+            self.target.validate()
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
+        positive = {
+            "gain": self.gain,
+            "horizon_s": self.horizon_s,
+            "convergence_px": self.convergence_px,
+            "divergence_factor": self.divergence_factor,
+            "simulator_config.max_step_size": self.simulator_config.max_step_size,
+            "simulator_config.accuracy": self.simulator_config.accuracy,
+        }
+        for name, value in positive.items():
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise ConfigError(f"{name} must be a finite positive number, got {value!r}")
+        if self.image_plane not in IMAGE_PLANES:
+            raise ConfigError(f"unknown image_plane {self.image_plane!r}; choose one of: "
+                              + ", ".join(IMAGE_PLANES))
+        try:
+            X_OD = self.goal_pose()
+        except Exception as error:  # Drake raises RuntimeError for a malformed transform.
+            raise ConfigError(f"X_OD: {error}") from None
+        if not X_OD.inverse().translation()[2] > 0.0:
+            raise ConfigError("X_OD: the target origin must be in front of the goal camera")
+
+
+def load_scenario(
+    *,
+    filename: str | Path | None = None,
+    data: str | None = None,
+    defaults: Scenario | None = None,
+) -> Scenario:
+    """Layer a YAML file, then YAML text, over ``defaults`` (a fresh Scenario if None).
+
+    Raises:
+        ConfigError: for an unreadable file, an unknown field or a value of the wrong type.
+    """
+    scenario = defaults if defaults is not None else Scenario()
+    try:
+        if filename is not None:
+            if not Path(filename).is_file():
+                raise ConfigError(f"no such configuration file: {filename}")
+            scenario = yaml_load_typed(schema=Scenario, filename=str(filename),
+                                       defaults=scenario)
+        if data is not None:
+            scenario = yaml_load_typed(schema=Scenario, data=data, defaults=scenario)
+    except ConfigError:
+        raise
+    except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
+        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
+        raise ConfigError(f"configuration: {first_line}") from None
+    return scenario

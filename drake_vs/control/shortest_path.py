@@ -1,0 +1,83 @@
+"""The shortest-path position-based law (SPEC §3 law 2; the paper's Sec. IV).
+
+Task e = (p_CD, x_o, y_o, θu_z): the camera centre goes straight to the goal (v = λ p_CD),
+the optical-axis rotation is PBVS's (ω_z = λ θu_z), and ω_x, ω_y make the image of the
+object origin obey d(x_o, y_o)/dt = −λ (x_o, y_o), a straight line to the principal point.
+The paper's printed closed form (eq. 7–8) has sign errors; this follows SPEC §3, derived from
+the interaction matrix L of SPEC §1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+from drake_vs.control.pose_based import PoseBasedController
+from drake_vs.geometry import DegenerateGeometryError, theta_u
+
+# |Z| below this many metres puts the object origin in the camera's image plane (SPEC §3).
+MIN_ORIGIN_DEPTH_M = 1e-9
+
+
+def rotation_for_image_point(
+    x: float, y: float, Z: float, v: np.ndarray, w_z: float, gain: float
+) -> tuple[float, float]:
+    """(ω_x, ω_y) = L_ωxy⁻¹ (−λ (x, y) − L_v v − L_ωz ω_z) (SPEC §3 law 2, paper eq. 15).
+
+    The point (x, y) at depth Z then moves as d(x, y)/dt = −λ (x, y). det L_ωxy = 1 + x² + y²,
+    so the 2×2 inverse is written out; only Z = 0 is degenerate.
+    """
+    # Right-hand side b = −λ s − L_v v − L_ωz ω_z, with L_v = [[-1/Z, 0, x/Z], [0, -1/Z, y/Z]]
+    # and L_ωz = (y, −x).
+    b_x = -gain * x - (-v[0] + x * v[2]) / Z - y * w_z
+    b_y = -gain * y - (-v[1] + y * v[2]) / Z + x * w_z
+    # L_ωxy = [[x y, −(1 + x²)], [1 + y², −x y]]; its inverse is adj / det.
+    det = 1.0 + x * x + y * y
+    w_x = (-x * y * b_x + (1.0 + x * x) * b_y) / det
+    w_y = (-(1.0 + y * y) * b_x + x * y * b_y) / det
+    return w_x, w_y
+
+
+def shortest_path_velocity(
+    R_CD: np.ndarray, p_CD: np.ndarray, p_CO: np.ndarray, gain: float
+) -> np.ndarray:
+    """V_C of the shortest-path law (SPEC §3 law 2).
+
+    Args:
+        R_CD: rotation of the goal frame D in C (3×3).
+        p_CD: position of D's origin in C, metres (3,).
+        p_CO: position of the object origin in C, metres (3,); its image is the control point.
+        gain: λ, 1/s.
+
+    Returns:
+        The twist [v; ω] (6,) in C.
+
+    Raises:
+        DegenerateGeometryError: (reason ``singular``) when the object origin lies in the
+            camera's image plane, Z = 0, where the law is undefined.
+    """
+    X, Y, Z = p_CO
+    if not abs(Z) > MIN_ORIGIN_DEPTH_M:
+        raise DegenerateGeometryError(
+            f"shortest-path law: object origin depth Z = {Z:.3g} m lies in the image plane",
+            reason="singular",
+        )
+    v = gain * np.asarray(p_CD, dtype=float)
+    w_z = gain * theta_u(R_CD)[2]
+    w_x, w_y = rotation_for_image_point(X / Z, Y / Z, Z, v, w_z, gain)
+    return np.array([v[0], v[1], v[2], w_x, w_y, w_z])
+
+
+class ShortestPathController(PoseBasedController):
+    """The shortest-path law: ``X_CO`` → ``V_C`` (ports as PoseBasedController).
+
+    Args:
+        X_OD: the goal pose of the camera in the target frame (its optical axis should pass
+            through the object origin, as in SPEC §2, for the law to reach it exactly).
+        gain: λ in 1/s.
+    """
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        return shortest_path_velocity(
+            X_CD.rotation().matrix(), X_CD.translation(), X_CO.translation(), self.gain
+        )

@@ -1,0 +1,35 @@
+"""The oracle pose estimator (SPEC §4, "True pose")."""
+
+from __future__ import annotations
+
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+
+class TruePoseEstimator(LeafSystem):
+    """Outputs the exact X_CO = X_WC⁻¹ · X_WO from the camera pose.
+
+    Ports:
+        input  ``X_WC``: abstract RigidTransform, the camera pose in W.
+        output ``X_CO``: abstract RigidTransform, the target's pose in C.
+
+    Args:
+        X_WO: the target's pose in W (SPEC §2: the identity).
+    """
+
+    def __init__(self, *, X_WO: RigidTransform | None = None) -> None:
+        super().__init__()
+        self._X_WO = X_WO if X_WO is not None else RigidTransform()
+        self._X_WC = self.DeclareAbstractInputPort(
+            "X_WC", AbstractValue.Make(RigidTransform())
+        )
+        self.DeclareAbstractOutputPort(
+            "X_CO",
+            lambda: AbstractValue.Make(RigidTransform()),
+            self._calc_X_CO,
+            prerequisites_of_calc={self._X_WC.ticket()},
+        )
+
+    def _calc_X_CO(self, context, output) -> None:
+        output.set_value(self._X_WC.Eval(context).InvertAndCompose(self._X_WO))

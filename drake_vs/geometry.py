@@ -1,0 +1,117 @@
+"""Rigid-body and camera geometry on plain numpy arrays (SPEC §1).
+
+No pydrake systems here: these functions are the mathematics that the systems in
+``drake_vs`` wrap, and the tests check them directly.
+
+Conventions (SPEC §1): the camera frame has +z along the optical axis, +x right, +y down;
+a twist ``V_C = [v; ω]`` is the spatial velocity of the camera C in W, expressed in C.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class DegenerateGeometryError(ValueError):
+    """A configuration where a law or a projection is undefined.
+
+    ``reason`` is one of the SPEC §5 termination reasons (``"point_behind_camera"`` or
+    ``"singular"``), so that a simulation can end with it instead of a traceback.
+    """
+
+    def __init__(self, message: str, *, reason: str) -> None:
+        super().__init__(message)
+        self.reason = reason
+
+
+def skew(w: np.ndarray) -> np.ndarray:
+    """The cross-product matrix [w]×, so that skew(w) @ a == np.cross(w, a)."""
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def quaternion_from_rotation(R: np.ndarray) -> np.ndarray:
+    """Unit quaternion (w, x, y, z) with w >= 0 of a rotation matrix (Shepperd's method)."""
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    trace = r00 + r11 + r22
+    if trace >= max(r00, r11, r22):
+        s = 2.0 * math.sqrt(max(1.0 + trace, 0.0))
+        q = (0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s)
+    elif r00 >= r11 and r00 >= r22:
+        s = 2.0 * math.sqrt(max(1.0 + r00 - r11 - r22, 0.0))
+        q = ((r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s)
+    elif r11 >= r22:
+        s = 2.0 * math.sqrt(max(1.0 + r11 - r00 - r22, 0.0))
+        q = ((r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s)
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + r22 - r00 - r11, 0.0))
+        q = ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
+    q_array = np.array(q)
+    q_array /= np.linalg.norm(q_array)
+    return -q_array if q_array[0] < 0.0 else q_array
+
+
+def theta_u(R: np.ndarray) -> np.ndarray:
+    """The axis–angle vector θu of a rotation matrix, θ in [0, π] (SPEC §1).
+
+    Computed through the unit quaternion (w, n·sin(θ/2)), which stays well conditioned both
+    near θ = 0 and near θ = π. At exactly θ = π the sign of u is arbitrary (both are valid).
+    """
+    w, x, y, z = quaternion_from_rotation(R)
+    n = math.sqrt(x * x + y * y + z * z)
+    # θ = 2 atan2(n, w); θu = (θ / n) (x, y, z), whose limit as n -> 0 is 2 / w.
+    scale = 2.0 * math.atan2(n, w) / n if n > 1e-12 else 2.0 / w
+    return np.array([scale * x, scale * y, scale * z])
+
+
+def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a quaternion (w, x, y, z), normalised first (any non-zero norm)."""
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
+    """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (SPEC §1: Ṙ_WC = R_WC [ω]×)."""
+    qw, qx, qy, qz = q
+    wx, wy, wz = w_C
+    return 0.5 * np.array(
+        [
+            -qx * wx - qy * wy - qz * wz,
+            qw * wx + qy * wz - qz * wy,
+            qw * wy - qx * wz + qz * wx,
+            qw * wz + qx * wy - qy * wx,
+        ]
+    )
+
+
+def interaction_matrix(x: float, y: float, Z: float) -> np.ndarray:
+    """The 2×6 point interaction matrix L(x, y, Z) of SPEC §1 (paper eq. 4).
+
+    d(x, y)/dt = L · V_C for a point fixed in W, with normalised image coordinates (x, y)
+    and depth Z in the camera frame.
+    """
+    return np.array(
+        [
+            [-1.0 / Z, 0.0, x / Z, x * y, -(1.0 + x * x), y],
+            [0.0, -1.0 / Z, y / Z, 1.0 + y * y, -x * y, -x],
+        ]
+    )
+
+
+def normalised_image_points(p_CP: np.ndarray) -> np.ndarray:
+    """Pinhole projection x = X/Z, y = Y/Z of points p_CP (N×3) → (N×2) (SPEC §1)."""
+    return p_CP[:, :2] / p_CP[:, 2:3]
+
+
+def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np.ndarray:
+    """p_AP = R_AB p_BP + p_AB for N points given as rows (N×3)."""
+    return p_BP @ R_AB.T + p_AB

@@ -1,0 +1,76 @@
+"""The camera as a free rigid body driven by its twist: the CameraKinematics system."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
+
+from drake_vs.geometry import quaternion_rate, rotation_from_quaternion
+
+
+def pose_state(X_WC: RigidTransform) -> np.ndarray:
+    """The 7-vector state [q_WC (w, x, y, z), p_WC] of a camera pose."""
+    return np.concatenate([X_WC.rotation().ToQuaternion().wxyz(), X_WC.translation()])
+
+
+def pose_from_state(state: np.ndarray) -> RigidTransform:
+    """The camera pose of a state [q_WC, p_WC]; the quaternion is normalised first."""
+    q = state[:4] / np.linalg.norm(state[:4])
+    return RigidTransform(RotationMatrix(Quaternion(q)), state[4:7])
+
+
+def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
+    """d/dt [q_WC, p_WC] under the twist V_C = [v; ω] (SPEC §1).
+
+    ṗ_WC = R_WC v and q̇_WC = ½ q_WC ⊗ (0, ω), the quaternion form of Ṙ_WC = R_WC [ω]×.
+    The quaternion rate preserves |q| exactly, so the integrator only sees its own error.
+    """
+    q = state[:4]
+    rate = np.empty(7)
+    rate[:4] = quaternion_rate(q, V_C[3:6])
+    rate[4:7] = rotation_from_quaternion(q) @ V_C[:3]
+    return rate
+
+
+class CameraKinematics(LeafSystem):
+    """Integrates the camera pose X_WC under a commanded twist (SPEC §1 kinematics).
+
+    Ports:
+        input  ``V_C``: vector 6, [v (m/s); ω (rad/s)], the twist of C in W expressed in C.
+        output ``X_WC``: abstract RigidTransform, the camera pose in W. Computed from the state
+            alone (no direct feedthrough), so it may close a loop through a controller.
+        output ``state``: vector 7, [q_WC (w, x, y, z); p_WC (m)], the raw continuous state,
+            for logging (the quaternion is not normalised).
+
+    Args:
+        X_WC_initial: the default initial pose.
+    """
+
+    def __init__(self, *, X_WC_initial: RigidTransform | None = None) -> None:
+        super().__init__()
+        initial = pose_state(X_WC_initial if X_WC_initial is not None else RigidTransform())
+        state_index = self.DeclareContinuousState(BasicVector(initial))
+        self._V_C = self.DeclareVectorInputPort("V_C", 6)
+        self.DeclareAbstractOutputPort(
+            "X_WC",
+            lambda: AbstractValue.Make(RigidTransform()),
+            self._calc_X_WC,
+            prerequisites_of_calc={self.xc_ticket()},
+        )
+        self.DeclareStateOutputPort("state", ContinuousStateIndex(state_index))
+
+    def set_pose(self, context, X_WC: RigidTransform) -> None:
+        """Set the camera pose in this system's context."""
+        context.SetContinuousState(pose_state(X_WC))
+
+    def _calc_X_WC(self, context, output) -> None:
+        state = context.get_continuous_state_vector().CopyToVector()
+        output.set_value(pose_from_state(state))
+
+    def DoCalcTimeDerivatives(self, context, derivatives) -> None:
+        state = context.get_continuous_state_vector().CopyToVector()
+        V_C = self._V_C.Eval(context)
+        derivatives.get_mutable_vector().SetFromVector(camera_state_rate(state, V_C))

@@ -1,0 +1,205 @@
+"""Running one servo loop to a termination reason, and its metrics (SPEC §2, §5)."""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import math
+import time
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import EventStatus
+
+from drake_vs import metrics
+from drake_vs.config import Scenario
+from drake_vs.diagram import X_WO, ServoLoop, make_diagram
+from drake_vs.geometry import DegenerateGeometryError, rotation_from_quaternion
+from drake_vs.kinematics import pose_from_state
+from drake_vs.projection import points_in_camera, project
+
+
+@dc.dataclass
+class RunResult:
+    """The outcome of one run: SPEC §5 metrics and the trajectories, one row per step."""
+
+    scenario: Scenario
+    metrics: metrics.Metrics
+    # Why the run ended, in words (the reason itself is metrics.termination).
+    termination_message: str
+    t: np.ndarray  # (n,) s
+    p_WC: np.ndarray  # (n, 3) m
+    q_WC: np.ndarray  # (n, 4) unit quaternions (w, x, y, z)
+    image_points: np.ndarray  # (n, 2N) px
+    V_C: np.ndarray  # (n, 6) m/s, rad/s
+    s_star: np.ndarray  # (2N,) px, the goal features
+    p_WD: np.ndarray  # (3,) m
+    integrator_steps: int
+    derivative_evaluations: int
+    wall_time_s: float
+
+    @property
+    def R_WC(self) -> np.ndarray:
+        """(n, 3, 3) camera orientations."""
+        return np.stack([rotation_from_quaternion(q) for q in self.q_WC])
+
+    def summary(self) -> dict:
+        """Metrics plus integrator statistics and wall time, JSON-ready (None for NaN)."""
+        data = {
+            "method": self.scenario.method,
+            "task": self.scenario.task,
+            "amount": float(self.scenario.amount),
+            **self.metrics.as_dict(),
+            "termination_message": self.termination_message,
+            "simulated_time_s": float(self.t[-1]),
+            "final_mean_pixel_error_px": float(
+                metrics.mean_pixel_error(self.image_points[-1:], self.s_star)[0]
+            ),
+            "integrator_steps": self.integrator_steps,
+            "derivative_evaluations": self.derivative_evaluations,
+            "wall_time_s": self.wall_time_s,
+        }
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                for k, v in data.items()}
+
+
+class _Termination:
+    """The per-step monitor: checks SPEC §5's termination reasons at each step's end."""
+
+    def __init__(self, loop: ServoLoop, scenario: Scenario, s_star: np.ndarray) -> None:
+        self._loop = loop
+        self._s_star = s_star
+        self._finite_image = not scenario.infinite_image_plane()
+        self._stop_at_convergence = scenario.stop_at_convergence
+        self._convergence_px = scenario.convergence_px
+        self._camera = scenario.camera
+        self._p_WO = X_WO.translation()
+        self._max_distance = scenario.divergence_factor * np.linalg.norm(
+            loop.X_WD.translation() - self._p_WO
+        )
+        self.reason = "horizon"
+        self.message = f"reached the horizon of {scenario.horizon_s:g} s"
+
+    def stop(self, reason: str, message: str) -> EventStatus:
+        self.reason, self.message = reason, message
+        return EventStatus.ReachedTermination(self._loop.diagram, message)
+
+    def __call__(self, root_context) -> EventStatus:
+        loop = self._loop
+        state = loop.kinematics.GetOutputPort("state").Eval(
+            loop.kinematics.GetMyContextFromRoot(root_context)
+        )
+        t = root_context.get_time()
+        if not np.all(np.isfinite(state)):
+            return self.stop("diverged", f"the camera state became non-finite at t = {t:.4g} s")
+        distance = np.linalg.norm(state[4:7] - self._p_WO)
+        if distance > self._max_distance:
+            return self.stop(
+                "diverged",
+                f"the camera is {distance:.3g} m from the target at t = {t:.4g} s",
+            )
+        projection_context = loop.projection.GetMyContextFromRoot(root_context)
+        depths = loop.projection.GetOutputPort("depths").Eval(projection_context)
+        if np.min(depths) <= 0.0:
+            i = int(np.argmin(depths))
+            return self.stop(
+                "point_behind_camera",
+                f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s",
+            )
+        image_points = loop.projection.GetOutputPort("image_points").Eval(projection_context)
+        if self._finite_image and not self._camera.inside_image(image_points.reshape(-1, 2)):
+            return self.stop("features_left_image", f"a feature left the image at t = {t:.4g} s")
+        if self._stop_at_convergence and (
+            metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
+            < self._convergence_px
+        ):
+            return self.stop("converged", f"converged at t ≈ {t:.4g} s")
+        return EventStatus.Succeeded()
+
+
+def goal_features(scenario: Scenario, loop: ServoLoop) -> np.ndarray:
+    """s*: the target's projection at the goal pose (SPEC §3), pixels (2N,)."""
+    X_DO = loop.X_WD.InvertAndCompose(X_WO)
+    return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
+
+
+def run(*, scenario: Scenario) -> RunResult:
+    """Simulate one scenario to its termination and compute its metrics.
+
+    Raises:
+        ConfigError: if the scenario is invalid (nothing is simulated).
+    """
+    scenario.validate()
+    wall_start = time.perf_counter()
+    loop = make_diagram(scenario=scenario)
+    s_star = goal_features(scenario, loop)
+
+    simulator = Simulator(loop.diagram)
+    ApplySimulatorConfig(scenario.simulator_config, simulator)
+    termination = _Termination(loop, scenario, s_star)
+    simulator.set_monitor(termination)
+    integrator = simulator.get_mutable_integrator()
+    # A step that cannot meet the accuracy ends the run (below), rather than a silent error.
+    simulator.Initialize()
+    integrator.StartDenseIntegration()
+    try:
+        simulator.AdvanceTo(scenario.horizon_s)
+    except DegenerateGeometryError as error:
+        termination.reason, termination.message = error.reason, str(error)
+    except RuntimeError as error:
+        # The integrator gives up (e.g. a step below the minimum size) when the state runs
+        # away faster than it can resolve: the run diverged.
+        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
+        termination.reason, termination.message = "diverged", f"integrator failed: {first_line}"
+    dense = integrator.StopDenseIntegration()
+    wall_time_s = time.perf_counter() - wall_start
+
+    root_context = simulator.get_context()
+    logs = {name: log.FindLog(root_context) for name, log in loop.loggers.items()}
+    t = logs["state"].sample_times()
+    logs = {name: log.data().T for name, log in logs.items()}
+    state = logs["state"]
+    q_WC = state[:, :4] / np.linalg.norm(state[:, :4], axis=1, keepdims=True)
+    p_WC = state[:, 4:7]
+    image_points = logs["image_points"]
+
+    def mean_error_at(time_s: float) -> float:
+        X_CO = pose_from_state(dense.value(time_s).ravel()).InvertAndCompose(X_WO)
+        uv = project(scenario.camera, points_in_camera(X_CO, scenario.target.p_OP))
+        return float(metrics.mean_pixel_error(uv.reshape(1, -1), s_star)[0])
+
+    p_WD = loop.X_WD.translation()
+    R_WC = np.stack([rotation_from_quaternion(q) for q in q_WC])
+    run_metrics = metrics.Metrics(
+        time_to_convergence_s=metrics.first_crossing_time(
+            t, metrics.mean_pixel_error(image_points, s_star), scenario.convergence_px,
+            mean_error_at,
+        ),
+        max_feature_excursion_px=metrics.max_feature_excursion_px(
+            image_points, np.asarray(scenario.camera.principal_point_px)
+        ),
+        max_camera_excursion_m=metrics.max_camera_excursion_m(p_WC, p_WD),
+        max_camera_rotation_deg=metrics.max_camera_rotation_deg(
+            R_WC, loop.X_WD.rotation().matrix()
+        ),
+        path_length_ratio=metrics.path_length_ratio(p_WC),
+        max_path_deviation_m=metrics.max_path_deviation_m(p_WC, p_WD),
+        features_left_image=metrics.features_left_image(
+            image_points, np.asarray(scenario.camera.image_size_px)
+        ),
+        termination=termination.reason,
+    )
+    return RunResult(
+        scenario=scenario,
+        metrics=run_metrics,
+        termination_message=termination.message,
+        t=t,
+        p_WC=p_WC,
+        q_WC=q_WC,
+        image_points=image_points,
+        V_C=logs["V_C"],
+        s_star=s_star,
+        p_WD=p_WD,
+        integrator_steps=integrator.get_num_steps_taken(),
+        derivative_evaluations=integrator.get_num_derivative_evaluations(),
+        wall_time_s=wall_time_s,
+    )
