@@ -3,8 +3,6 @@
 Both dataclasses load from YAML through ``pydrake.common.yaml.yaml_load_typed``.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 
 import numpy as np

@@ -4,8 +4,6 @@ Defaults are SPEC §2's standard set-up. Layering follows Drake's idiom: default
 file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_typed``.
 """
 
-from __future__ import annotations
-
 import dataclasses as dc
 import math
 from pathlib import Path

@@ -79,6 +79,19 @@ def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
     )
 
 
+def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of quaternions given as rows (n, 4), each normalised."""
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        axis=1,
+    )
+
+
 def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
     """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (SPEC §1: Ṙ_WC = R_WC [ω]×)."""
     qw, qx, qy, qz = q

@@ -71,7 +71,11 @@ def rotation_angles(R_AB: np.ndarray) -> np.ndarray:
     """Angles (rad) of rotations (n, 3, 3), by atan2(sin θ, cos θ): accurate at 0 and π."""
     trace = np.trace(R_AB, axis1=1, axis2=2)
     vee = np.stack(
-        [R_AB[:, 2, 1] - R_AB[:, 1, 2], R_AB[:, 0, 2] - R_AB[:, 2, 0], R_AB[:, 1, 0] - R_AB[:, 0, 1]],
+        [
+            R_AB[:, 2, 1] - R_AB[:, 1, 2],
+            R_AB[:, 0, 2] - R_AB[:, 2, 0],
+            R_AB[:, 1, 0] - R_AB[:, 0, 1],
+        ],
         axis=1,
     )
     return np.arctan2(0.5 * np.linalg.norm(vee, axis=1), 0.5 * (trace - 1.0))

@@ -13,7 +13,7 @@ from pydrake.systems.framework import EventStatus
 from drake_vs import metrics
 from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop, make_diagram
-from drake_vs.geometry import DegenerateGeometryError, rotation_from_quaternion
+from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
 from drake_vs.kinematics import pose_from_state
 from drake_vs.projection import points_in_camera, project
 
@@ -40,7 +40,7 @@ class RunResult:
     @property
     def R_WC(self) -> np.ndarray:
         """(n, 3, 3) camera orientations."""
-        return np.stack([rotation_from_quaternion(q) for q in self.q_WC])
+        return rotations_from_quaternions(self.q_WC)
 
     def summary(self) -> dict:
         """Metrics plus integrator statistics and wall time, JSON-ready (None for NaN)."""
@@ -112,7 +112,7 @@ class _Termination:
             metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
             < self._convergence_px
         ):
-            return self.stop("converged", f"converged at t ≈ {t:.4g} s")
+            return self.stop("converged", f"converged by the step ending at t = {t:.4g} s")
         return EventStatus.Succeeded()
 
 
@@ -120,6 +120,48 @@ def goal_features(scenario: Scenario, loop: ServoLoop) -> np.ndarray:
     """s*: the target's projection at the goal pose (SPEC §3), pixels (2N,)."""
     X_DO = loop.X_WD.InvertAndCompose(X_WO)
     return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
+
+
+def _advance(simulator: Simulator, termination: _Termination, horizon_s: float) -> None:
+    """Initialize and advance to the horizon, turning every way a run can end into a reason.
+
+    The monitor checks each step's end; the initial state is checked before the first step
+    (a task may start with a point behind the camera or outside the image).
+    """
+    status = termination(simulator.get_context())
+    if status.severity() == EventStatus.Severity.kReachedTermination:
+        return
+    try:
+        simulator.Initialize()
+        simulator.get_mutable_integrator().StartDenseIntegration()
+        simulator.AdvanceTo(horizon_s)
+    except DegenerateGeometryError as error:
+        termination.reason, termination.message = error.reason, str(error)
+    except RuntimeError as error:
+        # The integrator gives up (a step below its minimum size) when the state runs away
+        # faster than it can resolve: the run diverged. Any other error is a bug: re-raise.
+        if "step" not in str(error):
+            raise
+        first_line = str(error).strip().splitlines()[0]
+        termination.reason, termination.message = "diverged", f"integrator failed: {first_line}"
+
+
+def _trajectories(loop: ServoLoop, root_context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Sample times and logged signals; the initial sample alone if nothing was logged."""
+    logs = {name: log.FindLog(root_context) for name, log in loop.loggers.items()}
+    count = min(log.num_samples() for log in logs.values())
+    if count > 0:
+        return (logs["state"].sample_times()[:count],
+                {name: log.data()[:, :count].T for name, log in logs.items()})
+    # The run ended before its first step: record the initial state (no twist was computed).
+    kinematics_context = loop.kinematics.GetMyContextFromRoot(root_context)
+    projection_context = loop.projection.GetMyContextFromRoot(root_context)
+    signals = {
+        "state": loop.kinematics.GetOutputPort("state").Eval(kinematics_context),
+        "image_points": loop.projection.GetOutputPort("image_points").Eval(projection_context),
+        "V_C": np.full(6, np.nan),
+    }
+    return np.array([root_context.get_time()]), {k: v[None, :] for k, v in signals.items()}
 
 
 def run(*, scenario: Scenario) -> RunResult:
@@ -138,25 +180,12 @@ def run(*, scenario: Scenario) -> RunResult:
     termination = _Termination(loop, scenario, s_star)
     simulator.set_monitor(termination)
     integrator = simulator.get_mutable_integrator()
-    # A step that cannot meet the accuracy ends the run (below), rather than a silent error.
-    simulator.Initialize()
-    integrator.StartDenseIntegration()
-    try:
-        simulator.AdvanceTo(scenario.horizon_s)
-    except DegenerateGeometryError as error:
-        termination.reason, termination.message = error.reason, str(error)
-    except RuntimeError as error:
-        # The integrator gives up (e.g. a step below the minimum size) when the state runs
-        # away faster than it can resolve: the run diverged.
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        termination.reason, termination.message = "diverged", f"integrator failed: {first_line}"
-    dense = integrator.StopDenseIntegration()
+    _advance(simulator, termination, scenario.horizon_s)
+    dense = integrator.get_dense_output()
     wall_time_s = time.perf_counter() - wall_start
 
     root_context = simulator.get_context()
-    logs = {name: log.FindLog(root_context) for name, log in loop.loggers.items()}
-    t = logs["state"].sample_times()
-    logs = {name: log.data().T for name, log in logs.items()}
+    t, logs = _trajectories(loop, root_context)
     state = logs["state"]
     q_WC = state[:, :4] / np.linalg.norm(state[:, :4], axis=1, keepdims=True)
     p_WC = state[:, 4:7]
@@ -168,7 +197,7 @@ def run(*, scenario: Scenario) -> RunResult:
         return float(metrics.mean_pixel_error(uv.reshape(1, -1), s_star)[0])
 
     p_WD = loop.X_WD.translation()
-    R_WC = np.stack([rotation_from_quaternion(q) for q in q_WC])
+    R_WC = rotations_from_quaternions(q_WC)
     run_metrics = metrics.Metrics(
         time_to_convergence_s=metrics.first_crossing_time(
             t, metrics.mean_pixel_error(image_points, s_star), scenario.convergence_px,
@@ -188,6 +217,11 @@ def run(*, scenario: Scenario) -> RunResult:
         ),
         termination=termination.reason,
     )
+    if run_metrics.termination == "converged" and run_metrics.time_to_convergence_s is not None:
+        termination.message = (
+            f"the mean pixel error fell below {scenario.convergence_px:g} px at "
+            f"t = {run_metrics.time_to_convergence_s:.4f} s"
+        )
     return RunResult(
         scenario=scenario,
         metrics=run_metrics,

@@ -1,0 +1,134 @@
+"""The ``drake-vs`` command line: a thin front end over the library (SPEC §8)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from drake_vs.api import scenario_with
+from drake_vs.config import ConfigError, Scenario, load_scenario
+from drake_vs.methods import METHODS
+from drake_vs.render import RenderError, stale_method_diagrams, write_method_diagrams
+from drake_vs.simulate import RunResult, run
+from drake_vs.tasks import TASKS
+
+# Representative amounts for the showcase: one run per task and law.
+SHOWCASE_AMOUNTS = {
+    "optical-axis-rotation": 170.0,
+    "optical-axis-translation": -1.0,
+    "y-axis-rotation": 30.0,
+    "feature-plane-rotation": 60.0,
+    "general-motion": 60.0,
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``drake-vs: error: …`` and exit status 2."""
+
+    def error(self, message: str) -> None:
+        self.exit(2, f"drake-vs: error: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="drake-vs", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run_parser = commands.add_parser("run", help="run one law on one task, print the metrics")
+    run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}")
+    run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
+    run_parser.add_argument("--amount", required=True, type=float,
+                            help="the task's amount, degrees or metres (SPEC §6)")
+    run_parser.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
+    run_parser.add_argument("--set", dest="overrides", action="append", default=[],
+                            metavar="YAML", help="YAML text of Scenario fields, e.g. "
+                            "'{gain: 2.0}'; applied after --config, in order")
+    run_parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+    diagrams = commands.add_parser("diagrams", help="render each method's diagram to SVG")
+    diagrams.add_argument("--out", type=Path, default=Path("diagrams"),
+                          help="folder for <method>.svg (default: ./diagrams)")
+    diagrams.add_argument("--check", action="store_true",
+                          help="write nothing; exit 1 if any SVG is missing or out of date")
+
+    showcase = commands.add_parser(
+        "showcase", help="both laws on every task, as a table, and the diagrams"
+    )
+    showcase.add_argument("--out", type=Path, default=Path("diagrams"),
+                          help="folder for the diagram SVGs (default: ./diagrams)")
+    return parser
+
+
+def _scenario(args: argparse.Namespace) -> Scenario:
+    scenario = load_scenario(filename=args.config) if args.config else Scenario()
+    for text in args.overrides:
+        scenario = load_scenario(data=text, defaults=scenario)
+    scenario = scenario_with(scenario, method=args.method, task=args.task, amount=args.amount)
+    scenario.validate()
+    return scenario
+
+
+def _format_value(value) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def _print_result(result: RunResult) -> None:
+    for key, value in result.summary().items():
+        print(f"{key:28s} {_format_value(value)}")
+
+
+def _command_run(args: argparse.Namespace) -> int:
+    result = run(scenario=_scenario(args))
+    if args.json:
+        print(json.dumps(result.summary(), allow_nan=False))
+    else:
+        _print_result(result)
+    return 0
+
+
+def _command_diagrams(args: argparse.Namespace) -> int:
+    if args.check:
+        stale = stale_method_diagrams(args.out)
+        for method in stale:
+            print(f"{args.out / (method + '.svg')} is missing or out of date "
+                  "(run: drake-vs diagrams)")
+        return 1 if stale else 0
+    for path in write_method_diagrams(args.out):
+        print(path)
+    return 0
+
+
+def _command_showcase(args: argparse.Namespace) -> int:
+    columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
+               "max_camera_rotation_deg", "max_path_deviation_m", "termination")
+    print(f"{'task':26s} {'amount':>7s} {'method':14s} " + " ".join(f"{c:>24s}" for c in columns))
+    for task, amount in SHOWCASE_AMOUNTS.items():
+        for method in METHODS:
+            result = run(scenario=scenario_with(method=method, task=task, amount=amount))
+            summary = result.summary()
+            cells = " ".join(f"{_format_value(summary[c]):>24s}" for c in columns)
+            print(f"{task:26s} {amount:7g} {method:14s} {cells}")
+    for path in write_method_diagrams(args.out):
+        print(f"diagram: {path}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit status (2 for bad input)."""
+    args = _parser().parse_args(argv)
+    command = {"run": _command_run, "diagrams": _command_diagrams,
+               "showcase": _command_showcase}[args.command]
+    try:
+        return command(args)
+    except (ConfigError, RenderError, OSError) as error:
+        print(f"drake-vs: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

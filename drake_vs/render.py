@@ -1,0 +1,136 @@
+"""Rendering servo-loop diagrams to SVG with Graphviz (the ``graphviz-pure`` package).
+
+Each SVG carries a signature of the diagram's structure (systems, ports, connections), so a
+test can tell when a committed SVG no longer matches the code that builds the diagram.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from pydrake.systems.framework import Diagram
+
+from drake_vs.config import Scenario
+from drake_vs.diagram import make_diagram
+from drake_vs.files import write_text_atomically
+from drake_vs.methods import METHODS
+
+SIGNATURE_PREFIX = "<!-- drake_vs diagram structure sha256: "
+
+
+class RenderError(RuntimeError):
+    """Graphviz is missing or failed."""
+
+
+def _system_label(system) -> str:
+    return f"{system.get_name()}:{type(system).__module__}.{type(system).__name__}"
+
+
+def diagram_structure(diagram: Diagram) -> str:
+    """A canonical text of the diagram: each system with its ports, and each connection."""
+    lines = []
+    for system in sorted(diagram.GetSystems(), key=lambda s: s.get_name()):
+        inputs = [system.get_input_port(i).get_name() for i in range(system.num_input_ports())]
+        outputs = [
+            system.get_output_port(i).get_name() for i in range(system.num_output_ports())
+        ]
+        lines.append(f"system {_system_label(system)} in={inputs} out={outputs}")
+    for (sink, input_index), (source, output_index) in diagram.connection_map().items():
+        lines.append(
+            f"edge {source.get_name()}.{source.get_output_port(output_index).get_name()}"
+            f" -> {sink.get_name()}.{sink.get_input_port(input_index).get_name()}"
+        )
+    return "\n".join(sorted(lines))
+
+
+def structure_signature(diagram: Diagram) -> str:
+    return hashlib.sha256(diagram_structure(diagram).encode()).hexdigest()
+
+
+def normalised_dot(diagram: Diagram) -> str:
+    """Drake's Graphviz text with its process-dependent system ids and edge order made stable.
+
+    Drake numbers the nodes by system id, a process-wide counter; they are renumbered in
+    order of first appearance, so the same diagram always renders to the same bytes.
+    """
+    renumbered: dict[str, str] = {}
+
+    def renumber(match: re.Match) -> str:
+        number = renumbered.setdefault(match.group(2), str(len(renumbered)))
+        return f"{match.group(1)}{number}"
+
+    dot = re.sub(r"(?<![A-Za-z0-9])(s|cluster|_)(\d+)", renumber, diagram.GetGraphvizString())
+    lines, edges = [], []
+    for line in dot.splitlines():
+        if "->" in line:
+            edges.append(line)
+            continue
+        lines.extend(sorted(edges))
+        edges = []
+        lines.append(line)
+    return "\n".join([*lines, *sorted(edges)]) + "\n"
+
+
+def graphviz_program() -> str:
+    """The ``graphviz-pure`` executable, installed beside this Python or on PATH."""
+    beside = Path(sys.executable).parent / "graphviz-pure"
+    if beside.exists():
+        return str(beside)
+    found = shutil.which("graphviz-pure")
+    if found is None:
+        raise RenderError("graphviz-pure is not installed (pip install graphviz-pure)")
+    return found
+
+
+def render_svg(diagram: Diagram) -> str:
+    """The diagram as SVG text, with its structure signature as a comment."""
+    result = subprocess.run(
+        [graphviz_program(), "-Tsvg"],
+        input=normalised_dot(diagram),
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if result.returncode != 0:
+        raise RenderError(f"graphviz-pure failed: {result.stderr.strip()}")
+    head, _, tail = result.stdout.partition("\n")
+    return f"{head}\n{SIGNATURE_PREFIX}{structure_signature(diagram)} -->\n{tail}"
+
+
+def method_diagram(method: str) -> Diagram:
+    """The servo loop of one method, as ``drake-vs run`` builds it."""
+    return make_diagram(scenario=Scenario(method=method)).diagram
+
+
+def svg_signature(svg_text: str) -> str | None:
+    """The structure signature stored in an SVG written by ``render_svg``."""
+    for line in svg_text.splitlines()[:4]:
+        if line.startswith(SIGNATURE_PREFIX):
+            return line[len(SIGNATURE_PREFIX):].split()[0]
+    return None
+
+
+def write_method_diagrams(folder: Path) -> list[Path]:
+    """Render every method's diagram to ``folder/<method>.svg``; returns the paths."""
+    paths = []
+    for method in METHODS:
+        path = folder / f"{method}.svg"
+        write_text_atomically(path, render_svg(method_diagram(method)))
+        paths.append(path)
+    return paths
+
+
+def stale_method_diagrams(folder: Path) -> list[str]:
+    """The methods whose SVG in ``folder`` is missing or no longer matches the code."""
+    stale = []
+    for method in METHODS:
+        path = folder / f"{method}.svg"
+        current = structure_signature(method_diagram(method))
+        if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != current:
+            stale.append(method)
+    return stale

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Set up and run every test, from nothing: for each supported Python found on this machine
+# (python3, and python3.12 where it exists, which gets the newest Drake), make a virtual
+# environment, install drake-vs with its test extra, lint with ruff and run pytest.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+find_python312() {
+  if python3.12 -c 'import sys' >/dev/null 2>&1; then command -v python3.12; return; fi
+  if command -v pyenv >/dev/null 2>&1; then
+    for candidate in "$(pyenv root)"/versions/3.12*/bin/python3.12; do
+      [ -x "$candidate" ] && { echo "$candidate"; return; }
+    done
+  fi
+}
+
+run_tests() {  # $1: interpreter, $2: virtual environment folder
+  echo "== tests on $("$1" --version 2>&1) in $2"
+  [ -x "$2/bin/python" ] || "$1" -m venv "$2"
+  "$2/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
+  "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e ".[test]"
+  "$2/bin/python" -m pip show drake | grep -i '^version' | sed 's/^/drake /'
+  "$2/bin/ruff" check drake_vs tests experiments benchmarks
+  "$2/bin/python" -m pytest -q
+}
+
+run_tests python3 .venv-test
+python312=$(find_python312 || true)
+if [ -n "${python312}" ] && [ "$(python3 -c 'import sys; print(sys.version_info[:2])')" != "(3, 12)" ]; then
+  run_tests "${python312}" .venv-test-py312
+else
+  echo "== python3.12 not found (or python3 is 3.12): tests ran on one Python"
+fi

@@ -1,0 +1,78 @@
+"""The drake-vs command line (SPEC §8): output, and one-line errors with exit status 2."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def drake_vs(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "drake_vs.cli", *args],
+                          capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_run_json_prints_the_metrics():
+    result = drake_vs("run", "--method", "shortest-path", "--task", "general-motion",
+                      "--amount", "30", "--json")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads(result.stdout)
+    for key in ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
+                "max_camera_rotation_deg", "path_length_ratio", "max_path_deviation_m",
+                "features_left_image", "termination", "integrator_steps",
+                "derivative_evaluations", "wall_time_s"):
+        assert key in summary
+    assert summary["termination"] == "converged"
+    assert summary["max_path_deviation_m"] < 1e-6
+
+
+def test_run_text_and_layered_config(tmp_path):
+    config = tmp_path / "fast.yaml"
+    config.write_text("gain: 2.0\n")
+    slow = json.loads(drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation",
+                               "--amount", "20", "--json").stdout)
+    fast = json.loads(drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation",
+                               "--amount", "20", "--json", "--config", str(config)).stdout)
+    assert fast["time_to_convergence_s"] == pytest.approx(slow["time_to_convergence_s"] / 2,
+                                                          rel=1e-3)
+    text = drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation", "--amount", "20",
+                    "--config", str(config), "--set", "{horizon_s: 1.0}")
+    assert text.returncode == 0
+    assert "termination" in text.stdout and "horizon" in text.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--method", "magic", "--task", "general-motion", "--amount", "10"],
+         "choose one of: pbvs, shortest-path"),
+        (["--method", "pbvs", "--task", "spin", "--amount", "10"], "unknown task"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "nan"], "finite"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "inf"], "finite"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "120"], "out of range"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "ten"], "invalid float"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "10",
+          "--set", "{warp: 9}"], "warp"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "10",
+          "--set", "{gain: [1"], "configuration"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "10",
+          "--config", "/no/such/file.yaml"], "no such configuration file"),
+        (["--method", "pbvs", "--task", "general-motion"], "required"),
+    ],
+)
+def test_bad_input_is_one_line_and_status_2(args, message):
+    result = drake_vs("run", *args)
+    assert result.returncode == 2
+    assert result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("drake-vs: error:")
+    assert message in lines[0]
+
+
+def test_diagrams_into_a_folder_that_cannot_be_written(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    result = drake_vs("diagrams", "--out", str(blocker / "sub"))
+    assert result.returncode == 2
+    assert len(result.stderr.strip().splitlines()) == 1

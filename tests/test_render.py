@@ -1,0 +1,54 @@
+"""Diagram SVGs: valid, stable, and the committed ones current with the code."""
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from drake_vs.methods import METHODS
+from drake_vs.render import (
+    diagram_structure,
+    method_diagram,
+    render_svg,
+    stale_method_diagrams,
+    structure_signature,
+    svg_signature,
+    write_method_diagrams,
+)
+
+DIAGRAMS = Path(__file__).resolve().parents[1] / "diagrams"
+
+
+def test_committed_diagrams_are_current():
+    """Fails when a diagram's systems, ports or wiring change without `drake-vs diagrams`."""
+    assert stale_method_diagrams(DIAGRAMS) == []
+
+
+def test_structure_names_every_system_and_connection():
+    structure = diagram_structure(method_diagram("shortest-path"))
+    for name in ("camera_kinematics", "camera_projection", "pose_estimator", "controller",
+                 "ShortestPathController"):
+        assert name in structure
+    assert "edge controller.V_C -> camera_kinematics.V_C" in structure
+    assert "edge camera_kinematics.X_WC -> pose_estimator.X_WC" in structure
+
+
+def test_signatures_differ_between_methods():
+    signatures = {structure_signature(method_diagram(m)) for m in METHODS}
+    assert len(signatures) == len(METHODS)
+
+
+def test_svg_is_valid_stable_and_signed(tmp_path):
+    diagram = method_diagram("pbvs")
+    first, second = render_svg(diagram), render_svg(method_diagram("pbvs"))
+    assert first == second  # the same bytes from a second build of the same diagram
+    root = ET.fromstring(first.encode())
+    assert root.tag.endswith("svg")
+    assert svg_signature(first) == structure_signature(diagram)
+
+
+def test_stale_detection(tmp_path):
+    write_method_diagrams(tmp_path)
+    assert stale_method_diagrams(tmp_path) == []
+    path = tmp_path / "pbvs.svg"
+    path.write_text(path.read_text().replace(svg_signature(path.read_text()), "0" * 64))
+    (tmp_path / "shortest-path.svg").unlink()
+    assert stale_method_diagrams(tmp_path) == ["pbvs", "shortest-path"]
