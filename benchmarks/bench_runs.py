@@ -19,9 +19,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import reference_loop  # noqa: E402
+import reference_loop
 
-from drake_vs import run_task  # noqa: E402
+from drake_vs import run_task
 
 CASES = [
     ("optical-axis-rotation", 180.0),
@@ -33,11 +33,12 @@ CASES = [
 METHODS = ["pbvs", "shortest-path"]
 
 
-def median_time(function, repeats: int) -> tuple[float, object]:
+def median_time(function, *args, repeats: int) -> tuple[float, object]:
+    """Median wall time of ``function(*args)`` over ``repeats`` calls, and its last value."""
     times, value = [], None
     for _ in range(repeats):
         start = time.perf_counter()
-        value = function()
+        value = function(*args)
         times.append(time.perf_counter() - start)
     return statistics.median(times), value
 
@@ -53,12 +54,12 @@ def main() -> None:
     print("|---" * 11 + "|")
     for method in METHODS:
         for task, amount in CASES:
-            drake_s, result = median_time(lambda: run_task(method, task, amount), args.repeats)
+            drake_s, result = median_time(run_task, method, task, amount, repeats=args.repeats)
             sim_s = statistics.median(
                 run_task(method, task, amount).wall_time_s for _ in range(args.repeats)
             )
             scipy_s, reference = median_time(
-                lambda: reference_loop.simulate(method, task, amount), args.repeats
+                reference_loop.simulate, method, task, amount, repeats=args.repeats
             )
             evals = result.derivative_evaluations
             print(

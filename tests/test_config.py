@@ -80,7 +80,7 @@ def test_invalid_scenarios_are_rejected(overrides, message):
 
 
 def test_unknown_override_names_the_valid_ones():
-    with pytest.raises(ConfigError, match="unknown setting.*warp.*valid:.*gain"):
+    with pytest.raises(ConfigError, match=r"unknown setting.*warp.*valid:.*gain"):
         run_task("pbvs", "general-motion", 10.0, warp=9)
 
 
