@@ -7,6 +7,8 @@ import dataclasses as dc
 
 import numpy as np
 
+IMAGE_PLANES = ("task", "finite", "infinite")
+
 
 def _standard_target_points() -> list[list[float]]:
     # SPEC §2: the corners of a 0.5 m square in z = 0, and two points out of the plane.
@@ -30,6 +32,9 @@ class PinholeCamera:
     principal_point_px: list[float] = dc.field(default_factory=lambda: [512.0, 512.0])
     # Image size (width, height) in pixels; the finite image is [0, width] × [0, height].
     image_size_px: list[float] = dc.field(default_factory=lambda: [1024.0, 1024.0])
+    # Whether a feature leaving [0, w] × [0, h] ends a run: "finite", "infinite", or "task"
+    # for the task's own choice (SPEC §6). Either way the projection itself is unbounded.
+    image_plane: str = "task"
 
     def validate(self) -> None:
         """Raise ValueError naming the first invalid field."""
@@ -40,6 +45,9 @@ class PinholeCamera:
             raise ValueError("camera: every intrinsic must be finite")
         if self.focal_px <= 0 or min(self.image_size_px) <= 0:
             raise ValueError("camera: focal_px and image_size_px must be positive")
+        if self.image_plane not in IMAGE_PLANES:
+            raise ValueError(f"camera: unknown image_plane {self.image_plane!r}; choose one of: "
+                             + ", ".join(IMAGE_PLANES))
 
     @property
     def K(self) -> np.ndarray:

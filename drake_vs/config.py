@@ -8,15 +8,14 @@ import dataclasses as dc
 import math
 from pathlib import Path
 
+import numpy as np
 from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.tasks import check_task
-
-IMAGE_PLANES = ("task", "finite", "infinite")
+from drake_vs.tasks import TASKS, check_task
 
 
 class ConfigError(ValueError):
@@ -48,8 +47,6 @@ class Scenario:
     target: Target = dc.field(default_factory=Target)
     # Goal pose of the camera in the target frame O; W = O (SPEC §2).
     X_OD: Transform = dc.field(default_factory=default_X_OD)
-    # "task" uses the task's image plane (SPEC §6); "finite" or "infinite" overrides it.
-    image_plane: str = "task"
     # Simulated horizon, s.
     horizon_s: float = 30.0
     # Convergence: mean pixel distance to the goal features below this, px.
@@ -67,11 +64,9 @@ class Scenario:
 
     def infinite_image_plane(self) -> bool:
         """Whether leaving the finite image is allowed to continue the run."""
-        if self.image_plane == "task":
-            from drake_vs.tasks import TASKS
-
+        if self.camera.image_plane == "task":
             return TASKS[self.task].infinite_image_plane
-        return self.image_plane == "infinite"
+        return self.camera.image_plane == "infinite"
 
     def validate(self) -> None:
         """Raise ConfigError naming the first invalid field."""
@@ -97,13 +92,12 @@ class Scenario:
         for name, value in positive.items():
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"{name} must be a finite positive number, got {value!r}")
-        if self.image_plane not in IMAGE_PLANES:
-            raise ConfigError(f"unknown image_plane {self.image_plane!r}; choose one of: "
-                              + ", ".join(IMAGE_PLANES))
         try:
             X_OD = self.goal_pose()
         except Exception as error:  # Drake raises RuntimeError for a malformed transform.
             raise ConfigError(f"X_OD: {error}") from None
+        if not np.all(np.isfinite(X_OD.GetAsMatrix4())):
+            raise ConfigError("X_OD: the goal pose must be finite")
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
 

@@ -37,6 +37,8 @@ class ServoLoop:
 def make_diagram(*, scenario: Scenario) -> ServoLoop:
     """Add, name and connect the systems of one run, with a logger on each signal.
 
+    The diagram exports the output ports ``X_WC``, ``image_points``, ``depths`` and ``V_C``.
+
     Args:
         scenario: a validated Scenario (see ``Scenario.validate``).
     """
@@ -76,6 +78,11 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         # publish_period=0: one sample per integrator step, forcing no extra steps.
         loggers[name] = LogVectorOutput(port, builder, publish_period=0.0)
         loggers[name].set_name(f"{name}_log")
+    # The loop's signals, exported so that the whole loop can sit inside a larger diagram.
+    builder.ExportOutput(X_WC, "X_WC")
+    builder.ExportOutput(projection.GetOutputPort("image_points"), "image_points")
+    builder.ExportOutput(projection.GetOutputPort("depths"), "depths")
+    builder.ExportOutput(controller.GetOutputPort("V_C"), "V_C")
     diagram = builder.Build()
     diagram.set_name(f"servo_loop[{scenario.method}]")
     return ServoLoop(

@@ -37,8 +37,9 @@ class CameraProjection(LeafSystem):
             at or behind the camera.
         output ``depths``: vector N, the points' depths Z in C, metres.
 
-    The image plane here is always unbounded; whether leaving the finite image ends a run is
-    the simulation's choice (SPEC §2), so the same system serves both kinds of task.
+    The projection is unbounded: a feature outside the finite image keeps its (off-image)
+    pixel coordinates. Whether leaving the image ends a run is ``camera.image_plane``, read by
+    the simulation (SPEC §2), so the integrator never sees features vanish mid-step.
 
     Args:
         camera: the intrinsics.

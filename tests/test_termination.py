@@ -15,7 +15,7 @@ SIDEWAYS = {"points_O": [[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.2, 0.0, 0.1]]}
 
 def test_point_behind_camera_mid_run():
     result = run_task("pbvs", "optical-axis-translation", -1.0, target=PASSED_POINT,
-                      image_plane="infinite")
+                      camera={"image_plane": "infinite"})
     assert result.metrics.termination == "point_behind_camera"
     assert "target point 2" in result.termination_message
     # Detected at the end of the integrator step in which it happened.
@@ -34,19 +34,20 @@ def test_features_leave_the_finite_image_but_not_the_infinite_one():
     finite = run_task("pbvs", "optical-axis-translation", 1.4)
     assert finite.metrics.termination == "features_left_image"
     assert finite.metrics.features_left_image
-    infinite = run_task("pbvs", "optical-axis-translation", 1.4, image_plane="infinite")
+    infinite = run_task("pbvs", "optical-axis-translation", 1.4,
+                        camera={"image_plane": "infinite"})
     assert infinite.metrics.termination == "converged"
     assert infinite.metrics.features_left_image  # recorded even on an infinite image plane
 
 
 def test_singular_shortest_path_law():
     result = run_task("shortest-path", "y-axis-rotation", 89.9999999999, target=SIDEWAYS,
-                      image_plane="infinite")
+                      camera={"image_plane": "infinite"})
     assert result.metrics.termination == "singular"
     assert "image plane" in result.termination_message
     # PBVS has no such singularity on the same start.
     assert run_task("pbvs", "y-axis-rotation", 89.9999999999, target=SIDEWAYS,
-                    image_plane="infinite").metrics.termination == "converged"
+                    camera={"image_plane": "infinite"}).metrics.termination == "converged"
 
 
 def test_diverged_when_too_far():
