@@ -33,7 +33,8 @@ def _system_label(system) -> str:
 
 def diagram_structure(diagram: Diagram) -> str:
     """A canonical text of the diagram: each system with its ports, and each connection."""
-    lines = []
+    exported = [diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())]
+    lines = [f"exported outputs {exported}"]
     for system in sorted(diagram.GetSystems(), key=lambda s: s.get_name()):
         inputs = [system.get_input_port(i).get_name() for i in range(system.num_input_ports())]
         outputs = [
@@ -64,7 +65,7 @@ def normalised_dot(diagram: Diagram) -> str:
         number = renumbered.setdefault(match.group(2), str(len(renumbered)))
         return f"{match.group(1)}{number}"
 
-    dot = re.sub(r"(?<![A-Za-z0-9])(s|cluster|_)(\d+)", renumber, diagram.GetGraphvizString())
+    dot = re.sub(r"(?<![A-Za-z0-9])(clusters|cluster|s|_)(\d+)", renumber, diagram.GetGraphvizString())
     lines, edges = [], []
     for line in dot.splitlines():
         if "->" in line:
