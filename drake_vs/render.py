@@ -65,7 +65,8 @@ def normalised_dot(diagram: Diagram) -> str:
         number = renumbered.setdefault(match.group(2), str(len(renumbered)))
         return f"{match.group(1)}{number}"
 
-    dot = re.sub(r"(?<![A-Za-z0-9])(clusters|cluster|s|_)(\d+)", renumber, diagram.GetGraphvizString())
+    ids = r"(?<![A-Za-z0-9])(clusters|cluster|s|_)(\d+)"
+    dot = re.sub(ids, renumber, diagram.GetGraphvizString())
     lines, edges = [], []
     for line in dot.splitlines():
         if "->" in line:
