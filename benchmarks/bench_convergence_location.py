@@ -24,12 +24,11 @@ from pydrake.systems.framework import (
 
 from drake_vs import Scenario, metrics, run_task
 from drake_vs.diagram import make_diagram
-from drake_vs.simulate import goal_features
 
 
 def closed_form_time(amount_deg: float) -> float:
     scenario = Scenario(method="pbvs", task="optical-axis-rotation", amount=amount_deg)
-    s_star = goal_features(scenario, make_diagram(scenario=scenario)).reshape(-1, 2)
+    s_star = make_diagram(scenario=scenario).s_star.reshape(-1, 2)
     radius = np.mean(np.linalg.norm(s_star - scenario.camera.principal_point_px, axis=1))
     return float(np.log(np.radians(amount_deg) / (2 * np.arcsin(1 / (2 * radius)))))
 
@@ -67,7 +66,7 @@ def witness_run(amount_deg: float) -> tuple[float, int, int]:
     loop = make_diagram(scenario=scenario)
     builder = DiagramBuilder()
     servo = builder.AddSystem(loop.diagram)
-    witness = builder.AddSystem(ConvergenceWitness(goal_features(scenario, loop)))
+    witness = builder.AddSystem(ConvergenceWitness(loop.s_star))
     builder.Connect(servo.GetOutputPort("image_points"), witness.get_input_port())
     diagram = builder.Build()
     simulator = Simulator(diagram)

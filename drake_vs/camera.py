@@ -61,7 +61,8 @@ class PinholeCamera:
 
     def normalised(self, uv: np.ndarray) -> np.ndarray:
         """Inverse of ``pixels``."""
-        return (uv - np.asarray(self.principal_point_px)) / self.focal_px
+        c_u, c_v = self.principal_point_px
+        return (uv - (c_u, c_v)) * (1.0 / self.focal_px)
 
     def inside_image(self, uv: np.ndarray) -> bool:
         """Whether every pixel point (N×2) lies in the finite image [0, w] × [0, h]."""
@@ -75,6 +76,8 @@ class Target:
     """The observed points, in the object frame O, in metres (SPEC §2 standard target)."""
 
     points_O: list[list[float]] = dc.field(default_factory=_standard_target_points)
+    # Indices of coplanar points, for homography-based estimation (SPEC §2: the corners).
+    plane_point_indices: list[int] = dc.field(default_factory=lambda: [0, 1, 2, 3])
 
     def validate(self) -> None:
         """Raise ValueError unless there is at least one finite 3-D point."""
@@ -84,7 +87,28 @@ class Target:
         if not np.all(np.isfinite(points)):
             raise ValueError("target: every point coordinate must be finite")
 
+
     @property
     def p_OP(self) -> np.ndarray:
         """The points as an N×3 array."""
         return np.asarray(self.points_O, dtype=float)
+
+    def plane_points(self) -> np.ndarray:
+        """The indices of the coplanar points, checked: at least 4 distinct, coplanar.
+
+        Raises:
+            ValueError: naming what is wrong.
+        """
+        indices = np.asarray(self.plane_point_indices, dtype=int)
+        count = len(self.points_O)
+        if len(indices) < 4 or len(set(indices.tolist())) != len(indices):
+            raise ValueError("target: plane_point_indices must name at least 4 distinct points")
+        if np.any((indices < 0) | (indices >= count)):
+            raise ValueError(f"target: plane_point_indices must be in 0..{count - 1}")
+        points = self.p_OP[indices]
+        singular_values = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
+        if singular_values[2] > 1e-9 * singular_values[0]:
+            raise ValueError("target: the points of plane_point_indices are not coplanar")
+        if singular_values[1] <= 1e-9 * singular_values[0]:
+            raise ValueError("target: the points of plane_point_indices are collinear")
+        return indices

@@ -33,6 +33,30 @@ def default_X_OD() -> Transform:
 
 
 @dc.dataclass
+class Sensor:
+    """How the camera measures: continuous and ideal by default (as the paper)."""
+
+    # None: a continuous ideal camera; otherwise images are taken every this many seconds.
+    frame_period_s: float | None = None
+    # Gaussian noise on each pixel coordinate, px (needs a frame period when non-zero).
+    noise_std_px: float = 0.0
+    # Seed of the noise: the same seed gives the same noise.
+    noise_seed: int = 0
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first invalid field."""
+        if self.frame_period_s is not None and not (
+            math.isfinite(self.frame_period_s) and self.frame_period_s > 0
+        ):
+            raise ValueError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
+        if not (math.isfinite(self.noise_std_px) and self.noise_std_px >= 0):
+            raise ValueError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
+        if self.noise_std_px > 0 and self.frame_period_s is None:
+            raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
+                             "once per frame)")
+
+
+@dc.dataclass
 class Scenario:
     """Everything that defines one servoing run (SPEC §2, §5, §6)."""
 
@@ -43,6 +67,12 @@ class Scenario:
     amount: float = 40.0
     # λ, 1/s, for every axis of the law.
     gain: float = 1.0
+    # Pose estimator: "auto" (Fiore's for the position-based laws, as the paper; the
+    # homography for the hybrid law), or "true", "fiore", "homography" (see METHODS).
+    estimator: str = "auto"
+    # The hybrid law's estimate d̂* of the plane's distance from the goal, m; None: exact.
+    goal_distance_estimate_m: float | None = None
+    sensor: Sensor = dc.field(default_factory=Sensor)
     camera: PinholeCamera = dc.field(default_factory=PinholeCamera)
     target: Target = dc.field(default_factory=Target)
     # Goal pose of the camera in the target frame O; W = O (SPEC §2).
@@ -62,6 +92,14 @@ class Scenario:
         """X_OD as a RigidTransform."""
         return self.X_OD.GetDeterministicValue()
 
+    def resolved_estimator(self) -> str:
+        """The estimator actually used: "auto" resolved for the method."""
+        from drake_vs.methods import METHODS
+
+        if self.estimator == "auto":
+            return METHODS[self.method].estimators[0]
+        return self.estimator
+
     def infinite_image_plane(self) -> bool:
         """Whether leaving the finite image is allowed to continue the run."""
         if self.camera.image_plane == "task":
@@ -79,8 +117,18 @@ class Scenario:
             check_task(self.task, float(self.amount))
             self.camera.validate()
             self.target.validate()
+            self.sensor.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
+        allowed = METHODS[self.method].estimators
+        if self.estimator != "auto" and self.estimator not in allowed:
+            raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method}; "
+                              f"choose one of: auto, {', '.join(allowed)}")
+        if self.goal_distance_estimate_m is not None and not (
+            math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
+        ):
+            raise ConfigError("goal_distance_estimate_m must be a finite positive distance, "
+                              f"got {self.goal_distance_estimate_m!r}")
         positive = {
             "gain": self.gain,
             "horizon_s": self.horizon_s,
@@ -100,6 +148,12 @@ class Scenario:
             raise ConfigError("X_OD: the goal pose must be finite")
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
+        try:
+            from drake_vs.estimation import check_target_for
+
+            check_target_for(self.resolved_estimator(), self.target)
+        except ValueError as error:
+            raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
 
 
 def load_scenario(

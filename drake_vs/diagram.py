@@ -1,18 +1,19 @@
-"""Wiring the servo loop: camera kinematics → projection / estimator → law → kinematics."""
+"""Wiring the servo loop: kinematics → projection → estimator → law → kinematics."""
 
 from __future__ import annotations
 
 import dataclasses as dc
 
+import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from drake_vs.config import Scenario
-from drake_vs.estimation import TruePoseEstimator
+from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.methods import METHODS
-from drake_vs.projection import CameraProjection
+from drake_vs.projection import CameraProjection, points_in_camera, project
 from drake_vs.tasks import initial_pose
 
 # The target frame is the world frame in the standard set-up (SPEC §2).
@@ -28,10 +29,32 @@ class ServoLoop:
     projection: CameraProjection
     estimator: LeafSystem
     controller: LeafSystem
-    # Loggers, one sample per integrator step: "state" (7), "image_points" (2N), "V_C" (6).
+    # Loggers, one sample per integrator step: "state" (7), "image_points" (2N, as
+    # measured), "V_C" (6).
     loggers: dict[str, VectorLogSink]
     X_WC_initial: RigidTransform
     X_WD: RigidTransform
+    s_star: np.ndarray  # (2N,) px, the goal image
+
+
+def goal_image(scenario: Scenario, X_WD: RigidTransform) -> np.ndarray:
+    """s*: the target's projection at the goal pose (SPEC §3), pixels (2N,)."""
+    X_DO = X_WD.InvertAndCompose(X_WO)
+    return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
+
+
+def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem, str]:
+    """The scenario's estimator and the name of the input port it reads."""
+    name = scenario.resolved_estimator()
+    if name == "true":
+        return TruePoseEstimator(X_WO=X_WO), "X_WC"
+    if name == "fiore":
+        return FiorePoseEstimator(camera=scenario.camera, target=scenario.target), "image_points"
+    return HomographyEstimator(
+        camera=scenario.camera,
+        desired_image_points=s_star,
+        plane_point_indices=scenario.target.plane_points().tolist(),
+    ), "image_points"
 
 
 def make_diagram(*, scenario: Scenario) -> ServoLoop:
@@ -44,35 +67,36 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     """
     X_WD = X_WO @ scenario.goal_pose()
     X_WC_initial = initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)
+    s_star = goal_image(scenario, X_WD)
 
     builder = DiagramBuilder()
     kinematics = builder.AddNamedSystem(
         "camera_kinematics", CameraKinematics(X_WC_initial=X_WC_initial)
     )
+    sensor = scenario.sensor
     projection = builder.AddNamedSystem(
         "camera_projection",
-        CameraProjection(camera=scenario.camera, target=scenario.target, X_WO=X_WO),
+        CameraProjection(camera=scenario.camera, target=scenario.target, X_WO=X_WO,
+                         frame_period_s=sensor.frame_period_s,
+                         noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed),
     )
-    estimator = builder.AddNamedSystem("pose_estimator", TruePoseEstimator(X_WO=X_WO))
-    controller = builder.AddNamedSystem(
-        "controller",
-        METHODS[scenario.method].make_controller(
-            X_OD=scenario.goal_pose(),
-            gain=scenario.gain,
-            camera=scenario.camera,
-            target=scenario.target,
-        ),
-    )
+    estimator_system, estimator_input = make_estimator(scenario, s_star)
+    estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
+    method = METHODS[scenario.method]
+    controller = builder.AddNamedSystem("controller", method.make_controller(scenario))
+
     X_WC = kinematics.GetOutputPort("X_WC")
+    image_points = projection.GetOutputPort("image_points")
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
-    builder.Connect(X_WC, estimator.GetInputPort("X_WC"))
-    builder.Connect(estimator.GetOutputPort("X_CO"), controller.GetInputPort("X_CO"))
+    builder.Connect(X_WC if estimator_input == "X_WC" else image_points,
+                    estimator.GetInputPort(estimator_input))
+    builder.Connect(estimator.get_output_port(), controller.GetInputPort(method.input_port))
     builder.Connect(controller.GetOutputPort("V_C"), kinematics.GetInputPort("V_C"))
 
     loggers = {}
     for name, port in (
         ("state", kinematics.GetOutputPort("state")),
-        ("image_points", projection.GetOutputPort("image_points")),
+        ("image_points", image_points),
         ("V_C", controller.GetOutputPort("V_C")),
     ):
         # publish_period=0: one sample per integrator step, forcing no extra steps.
@@ -80,11 +104,11 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         loggers[name].set_name(f"{name}_log")
     # The loop's signals, exported so that the whole loop can sit inside a larger diagram.
     builder.ExportOutput(X_WC, "X_WC")
-    builder.ExportOutput(projection.GetOutputPort("image_points"), "image_points")
+    builder.ExportOutput(image_points, "image_points")
     builder.ExportOutput(projection.GetOutputPort("depths"), "depths")
     builder.ExportOutput(controller.GetOutputPort("V_C"), "V_C")
     diagram = builder.Build()
-    diagram.set_name(f"servo_loop[{scenario.method}]")
+    diagram.set_name(f"servo_loop[{scenario.method}, {scenario.resolved_estimator()}]")
     return ServoLoop(
         diagram=diagram,
         kinematics=kinematics,
@@ -94,4 +118,5 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         loggers=loggers,
         X_WC_initial=X_WC_initial,
         X_WD=X_WD,
+        s_star=s_star,
     )

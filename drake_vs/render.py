@@ -104,9 +104,19 @@ def render_svg(diagram: Diagram) -> str:
     return f"{head}\n{SIGNATURE_PREFIX}{structure_signature(diagram)} -->\n{tail}"
 
 
-def method_diagram(method: str) -> Diagram:
-    """The servo loop of one method, as ``drake-vs run`` builds it."""
-    return make_diagram(scenario=Scenario(method=method)).diagram
+def diagram_variants() -> dict[str, tuple[str, str]]:
+    """File stem → (method, estimator) for every method and estimator it can run on; the
+    stem is the method's name for its default estimator, else ``<method>-<estimator>``."""
+    return {
+        method if i == 0 else f"{method}-{estimator}": (method, estimator)
+        for method, spec in METHODS.items()
+        for i, estimator in enumerate(spec.estimators)
+    }
+
+
+def method_diagram(method: str, estimator: str = "auto") -> Diagram:
+    """The servo loop of one method and estimator, as ``drake-vs run`` builds it."""
+    return make_diagram(scenario=Scenario(method=method, estimator=estimator)).diagram
 
 
 def svg_signature(svg_text: str) -> str | None:
@@ -118,21 +128,21 @@ def svg_signature(svg_text: str) -> str | None:
 
 
 def write_method_diagrams(folder: Path) -> list[Path]:
-    """Render every method's diagram to ``folder/<method>.svg``; returns the paths."""
+    """Render every diagram variant to ``folder/<stem>.svg``; returns the paths."""
     paths = []
-    for method in METHODS:
-        path = folder / f"{method}.svg"
-        write_text_atomically(path, render_svg(method_diagram(method)))
+    for stem, (method, estimator) in diagram_variants().items():
+        path = folder / f"{stem}.svg"
+        write_text_atomically(path, render_svg(method_diagram(method, estimator)))
         paths.append(path)
     return paths
 
 
 def stale_method_diagrams(folder: Path) -> list[str]:
-    """The methods whose SVG in ``folder`` is missing or no longer matches the code."""
+    """The diagram stems whose SVG in ``folder`` is missing or no longer matches the code."""
     stale = []
-    for method in METHODS:
-        path = folder / f"{method}.svg"
-        current = structure_signature(method_diagram(method))
+    for stem, (method, estimator) in diagram_variants().items():
+        path = folder / f"{stem}.svg"
+        current = structure_signature(method_diagram(method, estimator))
         if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != current:
-            stale.append(method)
+            stale.append(stem)
     return stale

@@ -11,11 +11,15 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
 from drake_vs import metrics
+from drake_vs.camera import PinholeCamera
 from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop, make_diagram
-from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
-from drake_vs.kinematics import pose_from_state
-from drake_vs.projection import points_in_camera, project
+from drake_vs.geometry import (
+    DegenerateGeometryError,
+    rotation_from_quaternion,
+    rotations_from_quaternions,
+)
+from drake_vs.projection import points_in_cameras, project, project_many
 
 
 @dc.dataclass
@@ -29,7 +33,8 @@ class RunResult:
     t: np.ndarray  # (n,) s
     p_WC: np.ndarray  # (n, 3) m
     q_WC: np.ndarray  # (n, 4) unit quaternions (w, x, y, z)
-    image_points: np.ndarray  # (n, 2N) px
+    image_points: np.ndarray  # (n, 2N) px, the true image (NaN: behind the camera)
+    measured_image_points: np.ndarray  # (n, 2N) px, what the camera reported (noise, frames)
     V_C: np.ndarray  # (n, 6) m/s, rad/s
     s_star: np.ndarray  # (2N,) px, the goal features
     p_WD: np.ndarray  # (3,) m
@@ -46,6 +51,7 @@ class RunResult:
         """Metrics plus integrator statistics and wall time, JSON-ready (None for NaN)."""
         data = {
             "method": self.scenario.method,
+            "estimator": self.scenario.resolved_estimator(),
             "task": self.scenario.task,
             "amount": float(self.scenario.amount),
             **self.metrics.as_dict(),
@@ -62,16 +68,28 @@ class RunResult:
                 for k, v in data.items()}
 
 
-class _Termination:
-    """The per-step monitor: checks SPEC §5's termination reasons at each step's end."""
+def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
+    R_WC = rotation_from_quaternion(state[:4])
+    p_CP = (p_WP - state[4:7]) @ R_WC
+    return project(camera, p_CP).ravel(), p_CP[:, 2]
 
-    def __init__(self, loop: ServoLoop, scenario: Scenario, s_star: np.ndarray) -> None:
-        self._loop = loop
-        self._s_star = s_star
+
+class _Termination:
+    """The per-step monitor: checks SPEC §5's termination reasons at each step's end, on the
+    true camera state (never on a noisy or sampled measurement)."""
+
+    def __init__(self, loop: ServoLoop, scenario: Scenario) -> None:
+        self._state_port = loop.kinematics.GetOutputPort("state")
+        self._kinematics = loop.kinematics
+        self._diagram = loop.diagram
+        self._s_star = loop.s_star
         self._finite_image = not scenario.infinite_image_plane()
         self._stop_at_convergence = scenario.stop_at_convergence
         self._convergence_px = scenario.convergence_px
         self._camera = scenario.camera
+        self._p_WP = X_WO.multiply(scenario.target.p_OP.T).T
         self._p_WO = X_WO.translation()
         self._max_distance = scenario.divergence_factor * np.linalg.norm(
             loop.X_WD.translation() - self._p_WO
@@ -79,47 +97,34 @@ class _Termination:
         self.reason = "horizon"
         self.message = f"reached the horizon of {scenario.horizon_s:g} s"
 
-    def stop(self, reason: str, message: str) -> EventStatus:
-        self.reason, self.message = reason, message
-        return EventStatus.ReachedTermination(self._loop.diagram, message)
-
-    def __call__(self, root_context) -> EventStatus:
-        loop = self._loop
-        state = loop.kinematics.GetOutputPort("state").Eval(
-            loop.kinematics.GetMyContextFromRoot(root_context)
-        )
-        t = root_context.get_time()
+    def check(self, state: np.ndarray, t: float) -> tuple[str, str] | None:
+        """The termination reason and message for a camera state at time t, if any."""
         if not np.all(np.isfinite(state)):
-            return self.stop("diverged", f"the camera state became non-finite at t = {t:.4g} s")
+            return "diverged", f"the camera state became non-finite at t = {t:.4g} s"
         distance = np.linalg.norm(state[4:7] - self._p_WO)
         if distance > self._max_distance:
-            return self.stop(
-                "diverged",
-                f"the camera is {distance:.3g} m from the target at t = {t:.4g} s",
-            )
-        projection_context = loop.projection.GetMyContextFromRoot(root_context)
-        depths = loop.projection.GetOutputPort("depths").Eval(projection_context)
+            return "diverged", f"the camera is {distance:.3g} m from the target at t = {t:.4g} s"
+        image_points, depths = ideal_image(state, self._camera, self._p_WP)
         if np.min(depths) <= 0.0:
             i = int(np.argmin(depths))
-            return self.stop(
-                "point_behind_camera",
-                f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s",
-            )
-        image_points = loop.projection.GetOutputPort("image_points").Eval(projection_context)
+            return ("point_behind_camera",
+                    f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s")
         if self._finite_image and not self._camera.inside_image(image_points.reshape(-1, 2)):
-            return self.stop("features_left_image", f"a feature left the image at t = {t:.4g} s")
+            return "features_left_image", f"a feature left the image at t = {t:.4g} s"
         if self._stop_at_convergence and (
             metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
             < self._convergence_px
         ):
-            return self.stop("converged", f"converged by the step ending at t = {t:.4g} s")
-        return EventStatus.Succeeded()
+            return "converged", f"converged by the step ending at t = {t:.4g} s"
+        return None
 
-
-def goal_features(scenario: Scenario, loop: ServoLoop) -> np.ndarray:
-    """s*: the target's projection at the goal pose (SPEC §3), pixels (2N,)."""
-    X_DO = loop.X_WD.InvertAndCompose(X_WO)
-    return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
+    def __call__(self, root_context) -> EventStatus:
+        state = self._state_port.Eval(self._kinematics.GetMyContextFromRoot(root_context))
+        found = self.check(state, root_context.get_time())
+        if found is None:
+            return EventStatus.Succeeded()
+        self.reason, self.message = found
+        return EventStatus.ReachedTermination(self._diagram, self.message)
 
 
 def _advance(simulator: Simulator, termination: _Termination, horizon_s: float) -> None:
@@ -155,10 +160,9 @@ def _trajectories(loop: ServoLoop, root_context) -> tuple[np.ndarray, dict[str, 
                 {name: log.data()[:, :count].T for name, log in logs.items()})
     # The run ended before its first step: record the initial state (no twist was computed).
     kinematics_context = loop.kinematics.GetMyContextFromRoot(root_context)
-    projection_context = loop.projection.GetMyContextFromRoot(root_context)
     signals = {
         "state": loop.kinematics.GetOutputPort("state").Eval(kinematics_context),
-        "image_points": loop.projection.GetOutputPort("image_points").Eval(projection_context),
+        "image_points": np.full(len(loop.s_star), np.nan),
         "V_C": np.full(6, np.nan),
     }
     return np.array([root_context.get_time()]), {k: v[None, :] for k, v in signals.items()}
@@ -173,38 +177,36 @@ def run(*, scenario: Scenario) -> RunResult:
     scenario.validate()
     wall_start = time.perf_counter()
     loop = make_diagram(scenario=scenario)
-    s_star = goal_features(scenario, loop)
-
     simulator = Simulator(loop.diagram)
     ApplySimulatorConfig(scenario.simulator_config, simulator)
-    termination = _Termination(loop, scenario, s_star)
+    termination = _Termination(loop, scenario)
     simulator.set_monitor(termination)
     integrator = simulator.get_mutable_integrator()
     _advance(simulator, termination, scenario.horizon_s)
     dense = integrator.get_dense_output()
     wall_time_s = time.perf_counter() - wall_start
 
-    root_context = simulator.get_context()
-    t, logs = _trajectories(loop, root_context)
+    t, logs = _trajectories(loop, simulator.get_context())
     state = logs["state"]
     q_WC = state[:, :4] / np.linalg.norm(state[:, :4], axis=1, keepdims=True)
     p_WC = state[:, 4:7]
-    image_points = logs["image_points"]
+    R_WC = rotations_from_quaternions(q_WC)
+    camera, s_star = scenario.camera, loop.s_star
+    p_WP = X_WO.multiply(scenario.target.p_OP.T).T
+    image_points = project_many(camera, points_in_cameras(R_WC, p_WC, p_WP))
 
     def mean_error_at(time_s: float) -> float:
-        X_CO = pose_from_state(dense.value(time_s).ravel()).InvertAndCompose(X_WO)
-        uv = project(scenario.camera, points_in_camera(X_CO, scenario.target.p_OP))
-        return float(metrics.mean_pixel_error(uv.reshape(1, -1), s_star)[0])
+        uv, _ = ideal_image(dense.value(time_s).ravel(), camera, p_WP)
+        return float(metrics.mean_pixel_error(uv[None, :], s_star)[0])
 
     p_WD = loop.X_WD.translation()
-    R_WC = rotations_from_quaternions(q_WC)
     run_metrics = metrics.Metrics(
         time_to_convergence_s=metrics.first_crossing_time(
             t, metrics.mean_pixel_error(image_points, s_star), scenario.convergence_px,
             mean_error_at,
         ),
         max_feature_excursion_px=metrics.max_feature_excursion_px(
-            image_points, np.asarray(scenario.camera.principal_point_px)
+            image_points, np.asarray(camera.principal_point_px)
         ),
         max_camera_excursion_m=metrics.max_camera_excursion_m(p_WC, p_WD),
         max_camera_rotation_deg=metrics.max_camera_rotation_deg(
@@ -213,7 +215,7 @@ def run(*, scenario: Scenario) -> RunResult:
         path_length_ratio=metrics.path_length_ratio(p_WC),
         max_path_deviation_m=metrics.max_path_deviation_m(p_WC, p_WD),
         features_left_image=metrics.features_left_image(
-            image_points, np.asarray(scenario.camera.image_size_px)
+            image_points, np.asarray(camera.image_size_px)
         ),
         termination=termination.reason,
     )
@@ -230,6 +232,7 @@ def run(*, scenario: Scenario) -> RunResult:
         p_WC=p_WC,
         q_WC=q_WC,
         image_points=image_points,
+        measured_image_points=logs["image_points"],
         V_C=logs["V_C"],
         s_star=s_star,
         p_WD=p_WD,

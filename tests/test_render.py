@@ -6,6 +6,7 @@ from pathlib import Path
 from drake_vs.methods import METHODS
 from drake_vs.render import (
     diagram_structure,
+    diagram_variants,
     method_diagram,
     render_svg,
     stale_method_diagrams,
@@ -28,12 +29,20 @@ def test_structure_names_every_system_and_connection():
                  "ShortestPathController"):
         assert name in structure
     assert "edge controller.V_C -> camera_kinematics.V_C" in structure
-    assert "edge camera_kinematics.X_WC -> pose_estimator.X_WC" in structure
+    # Fiore's estimator (the default) reads the image; the true pose reads the camera pose.
+    assert "edge camera_projection.image_points -> pose_estimator.image_points" in structure
+    true_pose = diagram_structure(method_diagram("shortest-path", "true"))
+    assert "edge camera_kinematics.X_WC -> pose_estimator.X_WC" in true_pose
+    hybrid = diagram_structure(method_diagram("hybrid"))
+    assert "edge pose_estimator.homography -> controller.homography" in hybrid
 
 
-def test_signatures_differ_between_methods():
-    signatures = {structure_signature(method_diagram(m)) for m in METHODS}
-    assert len(signatures) == len(METHODS)
+def test_signatures_differ_between_variants():
+    variants = diagram_variants()
+    assert set(variants) >= {"pbvs", "pbvs-true", "shortest-path", "hybrid"}
+    assert {method for method, _ in variants.values()} == set(METHODS)
+    signatures = {structure_signature(method_diagram(*v)) for v in variants.values()}
+    assert len(signatures) == len(variants)
 
 
 def test_svg_is_valid_stable_and_signed(tmp_path):
@@ -52,3 +61,5 @@ def test_stale_detection(tmp_path):
     path.write_text(path.read_text().replace(svg_signature(path.read_text()), "0" * 64))
     (tmp_path / "shortest-path.svg").unlink()
     assert stale_method_diagrams(tmp_path) == ["pbvs", "shortest-path"]
+    assert sorted(p.stem for p in tmp_path.glob("*.svg")) == sorted(
+        set(diagram_variants()) - {"shortest-path"})

@@ -11,10 +11,12 @@ PASSED_POINT = {"points_O": [[0.25, 0.25, 0.0], [-0.25, 0.25, 0.0], [0.0, 0.0, -
 # Seen by a camera turned 90° about its y axis at the goal: only points with x > 0 are in
 # front, while the object origin lies in its image plane.
 SIDEWAYS = {"points_O": [[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.2, 0.0, 0.1]]}
+# Targets this small have no Fiore pose: these tests use the true pose.
+TRUE_POSE = {"estimator": "true"}
 
 
 def test_point_behind_camera_mid_run():
-    result = run_task("pbvs", "optical-axis-translation", -1.0, target=PASSED_POINT,
+    result = run_task("pbvs", "optical-axis-translation", -1.0, target=PASSED_POINT, **TRUE_POSE,
                       camera={"image_plane": "infinite"})
     assert result.metrics.termination == "point_behind_camera"
     assert "target point 2" in result.termination_message
@@ -24,7 +26,7 @@ def test_point_behind_camera_mid_run():
 
 def test_point_behind_camera_at_start():
     result = run_task("pbvs", "optical-axis-translation", 0.0,
-                      target={"points_O": [[0.0, 0.0, -2.0], [0.1, 0.0, 0.0]]})
+                      target={"points_O": [[0.0, 0.0, -2.0], [0.1, 0.0, 0.0]]}, **TRUE_POSE)
     assert result.metrics.termination == "point_behind_camera"
     assert len(result.t) == 1 and result.t[0] == 0.0
 
@@ -42,11 +44,12 @@ def test_features_leave_the_finite_image_but_not_the_infinite_one():
 
 def test_singular_shortest_path_law():
     result = run_task("shortest-path", "y-axis-rotation", 89.9999999999, target=SIDEWAYS,
+                      **TRUE_POSE,
                       camera={"image_plane": "infinite"})
     assert result.metrics.termination == "singular"
     assert "image plane" in result.termination_message
     # PBVS has no such singularity on the same start.
-    assert run_task("pbvs", "y-axis-rotation", 89.9999999999, target=SIDEWAYS,
+    assert run_task("pbvs", "y-axis-rotation", 89.9999999999, target=SIDEWAYS, **TRUE_POSE,
                     camera={"image_plane": "infinite"}).metrics.termination == "converged"
 
 

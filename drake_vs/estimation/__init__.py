@@ -1,5 +1,39 @@
-"""Pose estimators: systems whose output ``X_CO`` is an estimate of the target's pose in C."""
+"""Pose estimators: systems whose output estimates the target's pose (or the homography)."""
 
+from drake_vs.camera import Target
+from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose, model_null_space
+from drake_vs.estimation.homography import (
+    HomographyDecomposition,
+    HomographyEstimate,
+    HomographyEstimator,
+    decompose_homography,
+    euclidean_homography,
+)
 from drake_vs.estimation.true_pose import TruePoseEstimator
 
-__all__ = ["TruePoseEstimator"]
+ESTIMATORS = ("true", "fiore", "homography")
+
+
+def check_target_for(estimator: str, target: Target) -> None:
+    """Raise ValueError unless ``estimator`` (a name in ESTIMATORS) can work on ``target``."""
+    if estimator not in ESTIMATORS:
+        raise ValueError(f"unknown estimator {estimator!r}; choose one of: "
+                         + ", ".join(ESTIMATORS))
+    if estimator == "fiore":
+        model_null_space(target.p_OP)
+    elif estimator == "homography":
+        target.plane_points()
+
+
+__all__ = [
+    "ESTIMATORS",
+    "FiorePoseEstimator",
+    "HomographyDecomposition",
+    "HomographyEstimate",
+    "HomographyEstimator",
+    "TruePoseEstimator",
+    "check_target_for",
+    "decompose_homography",
+    "euclidean_homography",
+    "fiore_pose",
+]
