@@ -40,6 +40,9 @@ def _parser() -> argparse.ArgumentParser:
     run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
     run_parser.add_argument("--amount", required=True, type=float,
                             help="the task's amount, degrees or metres (SPEC §6)")
+    run_parser.add_argument("--estimator", default=None,
+                            help="pose estimator: auto (default: fiore for pbvs and "
+                            "shortest-path, homography for hybrid), true, fiore, homography")
     run_parser.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
     run_parser.add_argument("--set", dest="overrides", action="append", default=[],
                             metavar="YAML", help="YAML text of Scenario fields, e.g. "
@@ -64,7 +67,9 @@ def _scenario(args: argparse.Namespace) -> Scenario:
     scenario = load_scenario(filename=args.config) if args.config else Scenario()
     for text in args.overrides:
         scenario = load_scenario(data=text, defaults=scenario)
-    scenario = scenario_with(scenario, method=args.method, task=args.task, amount=args.amount)
+    chosen = {"estimator": args.estimator} if args.estimator is not None else {}
+    scenario = scenario_with(scenario, method=args.method, task=args.task, amount=args.amount,
+                             **chosen)
     scenario.validate()
     return scenario
 

@@ -33,9 +33,12 @@ def skew(w: np.ndarray) -> np.ndarray:
 
 def quaternion_from_rotation(R: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z) with w >= 0 of a rotation matrix (Shepperd's method)."""
-    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
-    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
-    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    return np.array(_quaternion_tuple(R))
+
+
+def _quaternion_tuple(R: np.ndarray) -> tuple[float, float, float, float]:
+    # Shepperd's method on Python floats (numpy scalars are several times slower here).
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
     trace = r00 + r11 + r22
     if trace >= max(r00, r11, r22):
         s = 2.0 * math.sqrt(max(1.0 + trace, 0.0))
@@ -49,9 +52,10 @@ def quaternion_from_rotation(R: np.ndarray) -> np.ndarray:
     else:
         s = 2.0 * math.sqrt(max(1.0 + r22 - r00 - r11, 0.0))
         q = ((r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s)
-    q_array = np.array(q)
-    q_array /= np.linalg.norm(q_array)
-    return -q_array if q_array[0] < 0.0 else q_array
+    w, x, y, z = q
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
+    sign = 1.0 / norm if w >= 0.0 else -1.0 / norm
+    return w * sign, x * sign, y * sign, z * sign
 
 
 def theta_u(R: np.ndarray) -> np.ndarray:
@@ -60,7 +64,7 @@ def theta_u(R: np.ndarray) -> np.ndarray:
     Computed through the unit quaternion (w, n·sin(θ/2)), which stays well conditioned both
     near θ = 0 and near θ = π. At exactly θ = π the sign of u is arbitrary (both are valid).
     """
-    w, x, y, z = quaternion_from_rotation(R)
+    w, x, y, z = _quaternion_tuple(R)
     n = math.sqrt(x * x + y * y + z * z)
     # θ = 2 atan2(n, w); θu = (θ / n) (x, y, z), whose limit as n -> 0 is 2 / w.
     scale = 2.0 * math.atan2(n, w) / n if n > 1e-12 else 2.0 / w
@@ -69,7 +73,9 @@ def theta_u(R: np.ndarray) -> np.ndarray:
 
 def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a quaternion (w, x, y, z), normalised first (any non-zero norm)."""
-    w, x, y, z = q / np.linalg.norm(q)
+    w, x, y, z = q.tolist()
+    scale = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w * scale, x * scale, y * scale, z * scale
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -94,8 +100,8 @@ def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
 
 def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
     """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (SPEC §1: Ṙ_WC = R_WC [ω]×)."""
-    qw, qx, qy, qz = q
-    wx, wy, wz = w_C
+    qw, qx, qy, qz = q.tolist()
+    wx, wy, wz = w_C.tolist()
     return 0.5 * np.array(
         [
             -qx * wx - qy * wy - qz * wz,

@@ -26,6 +26,16 @@ def test_run_json_prints_the_metrics():
     assert summary["max_path_deviation_m"] < 1e-6
 
 
+def test_estimator_choice():
+    runs = {estimator: json.loads(drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation",
+                                           "--amount", "20", "--json", "--estimator",
+                                           estimator).stdout)
+            for estimator in ("true", "fiore")}
+    assert runs["true"]["estimator"] == "true" and runs["fiore"]["estimator"] == "fiore"
+    assert runs["true"]["time_to_convergence_s"] == pytest.approx(
+        runs["fiore"]["time_to_convergence_s"], abs=1e-9)
+
+
 def test_run_text_and_layered_config(tmp_path):
     config = tmp_path / "fast.yaml"
     config.write_text("gain: 2.0\n")
@@ -45,7 +55,7 @@ def test_run_text_and_layered_config(tmp_path):
     ("args", "message"),
     [
         (["--method", "magic", "--task", "general-motion", "--amount", "10"],
-         "choose one of: pbvs, shortest-path"),
+         "choose one of: pbvs, shortest-path, hybrid"),
         (["--method", "pbvs", "--task", "spin", "--amount", "10"], "unknown task"),
         (["--method", "pbvs", "--task", "general-motion", "--amount", "nan"], "finite"),
         (["--method", "pbvs", "--task", "general-motion", "--amount", "inf"], "finite"),
@@ -58,6 +68,10 @@ def test_run_text_and_layered_config(tmp_path):
         (["--method", "pbvs", "--task", "general-motion", "--amount", "10",
           "--config", "/no/such/file.yaml"], "no such configuration file"),
         (["--method", "pbvs", "--task", "general-motion"], "required"),
+        (["--method", "hybrid", "--task", "general-motion", "--amount", "10",
+          "--estimator", "fiore"], "does not serve hybrid"),
+        (["--method", "pbvs", "--task", "general-motion", "--amount", "10",
+          "--estimator", "psychic"], "does not serve pbvs"),
     ],
 )
 def test_bad_input_is_one_line_and_status_2(args, message):

@@ -50,20 +50,21 @@ def hybrid_velocity(
     """
     R_CD, t_CD, n_D = decomposition.R_CD, decomposition.t_CD, decomposition.n_D
     v = gain * goal_distance_estimate_m * t_CD
-    w_z = gain * theta_u(R_CD)[2]
-    m = H @ control_ray_D
-    if not abs(m[2]) > 1e-12:
+    w_z = gain * float(theta_u(R_CD)[2])
+    m_x, m_y, m_z = (H @ control_ray_D).tolist()
+    if not abs(m_z) > 1e-12:
         raise DegenerateGeometryError("hybrid law: the control point lies in the image plane",
                                       reason="singular")
-    x, y = m[0] / m[2], m[1] / m[2]
-    n_C = R_CD @ n_D
-    denominator = goal_distance_estimate_m * (1.0 + n_C @ t_CD)
-    inverse_depth = (n_C[0] * x + n_C[1] * y + n_C[2]) / denominator
+    x, y = m_x / m_z, m_y / m_z
+    n_x, n_y, n_z = (R_CD @ n_D).tolist()
+    denominator = goal_distance_estimate_m * (1.0 + n_x * t_CD[0] + n_y * t_CD[1]
+                                              + n_z * t_CD[2])
+    inverse_depth = (n_x * x + n_y * y + n_z) / denominator
     if not abs(inverse_depth) * MIN_ORIGIN_DEPTH_M < 1.0 or not math.isfinite(inverse_depth):
         raise DegenerateGeometryError("hybrid law: the control point's depth is undefined",
                                       reason="singular")
     w_x, w_y = rotation_for_image_point(x, y, 1.0 / inverse_depth, v, w_z, gain)
-    return np.array([v[0], v[1], v[2], w_x, w_y, w_z])
+    return np.array([*v.tolist(), w_x, w_y, w_z])
 
 
 def plane_distance_from_goal(X_OD: RigidTransform, target: Target) -> float:

@@ -28,9 +28,10 @@ def rotation_for_image_point(
     so the 2×2 inverse is written out; only Z = 0 is degenerate.
     """
     # Right-hand side b = −λ s − L_v v − L_ωz ω_z, with L_v = [[-1/Z, 0, x/Z], [0, -1/Z, y/Z]]
-    # and L_ωz = (y, −x).
-    b_x = -gain * x - (-v[0] + x * v[2]) / Z - y * w_z
-    b_y = -gain * y - (-v[1] + y * v[2]) / Z + x * w_z
+    # and L_ωz = (y, −x). (Python floats: numpy scalars are several times slower here.)
+    v_x, v_y, v_z = v.tolist()
+    b_x = -gain * x - (-v_x + x * v_z) / Z - y * w_z
+    b_y = -gain * y - (-v_y + y * v_z) / Z + x * w_z
     # L_ωxy = [[x y, −(1 + x²)], [1 + y², −x y]]; its inverse is adj / det.
     det = 1.0 + x * x + y * y
     w_x = (-x * y * b_x + (1.0 + x * x) * b_y) / det
@@ -56,16 +57,16 @@ def shortest_path_velocity(
         DegenerateGeometryError: (reason ``singular``) when the object origin lies in the
             camera's image plane, Z = 0, where the law is undefined.
     """
-    X, Y, Z = p_CO
+    X, Y, Z = p_CO.tolist()
     if not abs(Z) > MIN_ORIGIN_DEPTH_M:
         raise DegenerateGeometryError(
             f"shortest-path law: object origin depth Z = {Z:.3g} m lies in the image plane",
             reason="singular",
         )
     v = gain * np.asarray(p_CD, dtype=float)
-    w_z = gain * theta_u(R_CD)[2]
+    w_z = gain * float(theta_u(R_CD)[2])
     w_x, w_y = rotation_for_image_point(X / Z, Y / Z, Z, v, w_z, gain)
-    return np.array([v[0], v[1], v[2], w_x, w_y, w_z])
+    return np.array([*v.tolist(), w_x, w_y, w_z])
 
 
 class ShortestPathController(PoseBasedController):

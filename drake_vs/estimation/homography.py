@@ -19,7 +19,8 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera
 from drake_vs.estimation.fiore import check_image_points
-from drake_vs.geometry import DegenerateGeometryError, skew
+from drake_vs.estimation.fiore import _det3
+from drake_vs.geometry import DegenerateGeometryError
 
 # Relative singular-value level below which a point configuration has lost rank.
 RANK_TOLERANCE = 1e-9
@@ -45,14 +46,65 @@ class HomographyEstimate:
     decomposition: HomographyDecomposition
 
 
-def _hartley_normalisation(points: np.ndarray) -> np.ndarray:
-    """T (3×3) moving points (N×2) to zero mean and mean distance √2 from the origin."""
-    mean = points.mean(axis=0)
-    spread = np.mean(np.linalg.norm(points - mean, axis=1))
+def _hartley(points: np.ndarray) -> tuple[float, np.ndarray]:
+    """(s, mean): the similarity x ↦ s (x − mean) that moves points (N×2) to zero mean and
+    mean distance √2 (Hartley's normalisation)."""
+    mean = points.sum(axis=0) * (1.0 / len(points))
+    centred = points - mean
+    spread = float(np.sqrt((centred * centred).sum(axis=1)).mean())
     if not spread > 0.0:
         raise DegenerateGeometryError("homography: the image points coincide", reason="singular")
-    s = np.sqrt(2.0) / spread
-    return np.array([[s, 0.0, -s * mean[0]], [0.0, s, -s * mean[1]], [0.0, 0.0, 1.0]])
+    return np.sqrt(2.0) / spread, mean
+
+
+class NormalisedDLT:
+    """The normalised DLT (Hartley) from fixed points ``uv_from`` (N×2, N >= 4), prepared
+    once: each ``solve(uv_to)`` then costs one small SVD.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) for fewer than 4 points, or coincident ones.
+    """
+
+    def __init__(self, uv_from: np.ndarray) -> None:
+        count = len(uv_from)
+        if count < 4:
+            raise DegenerateGeometryError(
+                f"homography: needs at least 4 coplanar points, got {count}", reason="singular"
+            )
+        self._s_from, self._mean_from = _hartley(uv_from)
+        homogeneous = np.ones((count, 3))
+        homogeneous[:, :2] = self._s_from * (uv_from - self._mean_from)
+        self._homogeneous = homogeneous
+        # The rows' first six columns depend on the "from" points only.
+        self._template = np.zeros((2 * count, 9))
+        self._template[0::2, 3:6] = -homogeneous
+        self._template[1::2, 0:3] = homogeneous
+
+    def solve(self, uv_to: np.ndarray) -> np.ndarray:
+        """G (3×3) with uv_to ∝ G uv_from, up to scale.
+
+        Raises:
+            DegenerateGeometryError: (``singular``) when G is not determined (three or more
+                collinear points).
+        """
+        s_to, mean_to = _hartley(uv_to)
+        b = s_to * (uv_to - mean_to)
+        rows = self._template.copy()
+        rows[0::2, 6:9] = b[:, 1:2] * self._homogeneous
+        rows[1::2, 6:9] = -b[:, 0:1] * self._homogeneous
+        _, singular_values, Vt = np.linalg.svd(rows)
+        if singular_values[7] < RANK_TOLERANCE * singular_values[0]:
+            raise DegenerateGeometryError(
+                "homography: not determined (collinear image points)", reason="singular"
+            )
+        G = Vt[-1].reshape(3, 3)
+        # Undo the normalisations: G_pixels = T_to⁻¹ G T_from.
+        T_from = np.array([[self._s_from, 0.0, -self._s_from * self._mean_from[0]],
+                           [0.0, self._s_from, -self._s_from * self._mean_from[1]],
+                           [0.0, 0.0, 1.0]])
+        T_to_inverse = np.array([[1.0 / s_to, 0.0, mean_to[0]], [0.0, 1.0 / s_to, mean_to[1]],
+                                 [0.0, 0.0, 1.0]])
+        return T_to_inverse @ G @ T_from
 
 
 def dlt_homography(uv_from: np.ndarray, uv_to: np.ndarray) -> np.ndarray:
@@ -62,28 +114,38 @@ def dlt_homography(uv_from: np.ndarray, uv_to: np.ndarray) -> np.ndarray:
         DegenerateGeometryError: (``singular``) for fewer than 4 points, or points of which
             three or more are collinear so that G is not determined.
     """
-    count = len(uv_from)
-    if count < 4:
-        raise DegenerateGeometryError(
-            f"homography: needs at least 4 coplanar points, got {count}", reason="singular"
-        )
-    T_from, T_to = _hartley_normalisation(uv_from), _hartley_normalisation(uv_to)
-    a = uv_from @ T_from[:2, :2].T + T_from[:2, 2]
-    b = uv_to @ T_to[:2, :2].T + T_to[:2, 2]
-    rows = np.zeros((2 * count, 9))
-    ones = np.ones(count)
-    homogeneous = np.column_stack([a, ones])
-    rows[0::2, 3:6] = -homogeneous
-    rows[0::2, 6:9] = b[:, 1:2] * homogeneous
-    rows[1::2, 0:3] = homogeneous
-    rows[1::2, 6:9] = -b[:, 0:1] * homogeneous
-    _, singular_values, Vt = np.linalg.svd(rows)
-    if singular_values[7] < RANK_TOLERANCE * singular_values[0]:
-        raise DegenerateGeometryError(
-            "homography: not determined (collinear image points)", reason="singular"
-        )
-    G = Vt[-1].reshape(3, 3)
-    return np.linalg.solve(T_to, G @ T_from)
+    return NormalisedDLT(uv_from).solve(uv_to)
+
+
+class PlaneHomography:
+    """Euclidean homographies from the desired image of a plane to current images.
+
+    H = K⁻¹ H_i K with m_C ∝ H m_D, scaled to unit middle singular value, its sign making
+    H m_D point along m_C (positive depths) (SPEC §3 law 3, paper eq. 10).
+
+    Args:
+        uv_D: the plane points in the desired image, pixels (N×2).
+        camera: the intrinsics K.
+    """
+
+    def __init__(self, uv_D: np.ndarray, camera: PinholeCamera) -> None:
+        self._dlt = NormalisedDLT(uv_D)
+        self._K = camera.K
+        self._K_inverse = np.linalg.inv(self._K)
+        self._camera = camera
+        self.m_D = np.ones((len(uv_D), 3))
+        self.m_D[:, :2] = camera.normalised(uv_D)
+
+    def estimate(self, uv_C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(H, σ, Vᵀ): the Euclidean homography and its singular values and right vectors."""
+        H = self._K_inverse @ self._dlt.solve(uv_C) @ self._K
+        _, sigma, Vt = np.linalg.svd(H)
+        scale = 1.0 / sigma[1]
+        m_C = np.ones((len(uv_C), 3))
+        m_C[:, :2] = self._camera.normalised(uv_C)
+        if float(((self.m_D @ H.T) * m_C).sum()) < 0.0:
+            scale = -scale
+        return H * scale, sigma * abs(scale), Vt
 
 
 def euclidean_homography(
@@ -93,12 +155,13 @@ def euclidean_homography(
 
     The sign makes H m_D point along m_C (positive depths), for the points given.
     """
-    K = camera.K
-    H = np.linalg.solve(K, dlt_homography(uv_D, uv_C) @ K)
-    H /= np.linalg.svd(H, compute_uv=False)[1]
-    m_D = np.column_stack([camera.normalised(uv_D), np.ones(len(uv_D))])
-    m_C = np.column_stack([camera.normalised(uv_C), np.ones(len(uv_C))])
-    return H if np.sum(np.einsum("ij,ij->i", m_D @ H.T, m_C)) > 0.0 else -H
+    return PlaneHomography(uv_D, camera).estimate(uv_C)[0]
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    # np.cross costs several microseconds on 3-vectors; this is the same product.
+    (a1, a2, a3), (b1, b2, b3) = a.tolist(), b.tolist()
+    return np.array([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1])
 
 
 def _closest_rotation(M: np.ndarray) -> np.ndarray:
@@ -107,7 +170,10 @@ def _closest_rotation(M: np.ndarray) -> np.ndarray:
 
 
 def decompose_homography(
-    H: np.ndarray, *, normal_if_rotation: np.ndarray | None = None
+    H: np.ndarray,
+    *,
+    normal_if_rotation: np.ndarray | None = None,
+    singular_values_and_Vt: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> list[HomographyDecomposition]:
     """All decompositions H = R + t nᵀ of a unit-middle-singular-value H (Faugeras–Lustman).
 
@@ -115,24 +181,30 @@ def decompose_homography(
     rotation within ``PURE_ROTATION_TOLERANCE`` (at the goal, or under a rotation about the
     camera centre) the normal is undetermined: the one candidate is (closest rotation to H,
     t = 0, ``normal_if_rotation`` or (0, 0, 1)), so the result stays continuous there.
+    ``singular_values_and_Vt`` may pass H's SVD when it is already known.
     """
-    _, sigma, Vt = np.linalg.svd(H)
+    if singular_values_and_Vt is None:
+        _, sigma, Vt = np.linalg.svd(H)
+    else:
+        sigma, Vt = singular_values_and_Vt
     if sigma[0] - sigma[2] < PURE_ROTATION_TOLERANCE:
         n = np.array([0.0, 0.0, 1.0]) if normal_if_rotation is None else normal_if_rotation
         return [HomographyDecomposition(_closest_rotation(H), np.zeros(3), n)]
-    if np.linalg.det(Vt) < 0.0:
+    if _det3(Vt) < 0.0:
         Vt = -Vt  # V ∈ SO(3), so that the frames built below are rotations
     v1, v2, v3 = Vt
     s1, s3 = sigma[0] ** 2, sigma[2] ** 2
     a, b = np.sqrt(max(1.0 - s3, 0.0)), np.sqrt(max(s1 - 1.0, 0.0))
     norm = np.sqrt(s1 - s3)
     candidates = []
+    Hv2 = H @ v2
     for u in ((a * v1 + b * v3) / norm, (a * v1 - b * v3) / norm):
-        U = np.column_stack([v2, u, skew(v2) @ u])
-        Hv2, Hu = H @ v2, H @ u
-        W = np.column_stack([Hv2, Hu, skew(Hv2) @ Hu])
-        R = W @ U.T
-        n = skew(v2) @ u
+        # R maps the orthonormal frame (v2, u, v2 × u) onto (Hv2, Hu, Hv2 × Hu).
+        Hu = H @ u
+        n = _cross(v2, u)
+        U = np.array([v2, u, n])
+        W = np.array([Hv2, Hu, _cross(Hv2, Hu)]).T
+        R = W @ U
         t = (H - R) @ n
         candidates.append(HomographyDecomposition(R, t, n))
         candidates.append(HomographyDecomposition(R, -t, -n))
@@ -152,7 +224,9 @@ def select_decomposition(
     Raises:
         DegenerateGeometryError: (``point_behind_camera``) when no candidate passes the test.
     """
-    valid = [c for c in candidates if in_front(c, m_D)]
+    normals = np.array([c.n_D for c in candidates])
+    valid = [c for c, ok in zip(candidates, np.all(m_D @ normals.T > 0.0, axis=0), strict=True)
+             if ok]
     if not valid:
         raise DegenerateGeometryError(
             "homography: no decomposition puts the plane in front of the camera",
@@ -194,8 +268,8 @@ class HomographyEstimator(LeafSystem):
         self._plane = np.asarray(plane_point_indices, dtype=int)
         if len(self._plane) < 4:
             raise ValueError("homography: needs at least 4 coplanar points")
-        self._uv_D = desired_image_points.reshape(-1, 2)[self._plane]
-        self._m_D = np.column_stack([camera.normalised(self._uv_D), np.ones(len(self._plane))])
+        self._homography = PlaneHomography(desired_image_points.reshape(-1, 2)[self._plane],
+                                           camera)
         prior = np.array([0.0, 0.0, 1.0]) if prior_normal_D is None else prior_normal_D
         self._prior = np.asarray(prior, dtype=float) / np.linalg.norm(prior)
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self._count)
@@ -215,9 +289,11 @@ class HomographyEstimator(LeafSystem):
     def estimate(self, image_points: np.ndarray, n_reference: np.ndarray) -> HomographyEstimate:
         """The estimate for one image (2N,), choosing the normal closest to n_reference."""
         uv_C = check_image_points(image_points, self._count)[self._plane]
-        H = euclidean_homography(uv_C, self._uv_D, self._camera)
-        candidates = decompose_homography(H, normal_if_rotation=n_reference)
-        return HomographyEstimate(H, select_decomposition(candidates, self._m_D, n_reference))
+        H, sigma, Vt = self._homography.estimate(uv_C)
+        candidates = decompose_homography(H, normal_if_rotation=n_reference,
+                                          singular_values_and_Vt=(sigma, Vt))
+        return HomographyEstimate(
+            H, select_decomposition(candidates, self._homography.m_D, n_reference))
 
     def _calc_homography(self, context, output) -> None:
         n_reference = context.get_abstract_state(self._normal_state).get_value()
