@@ -1,12 +1,13 @@
-"""Speed of one servo run per law and task, against the plain-numpy/scipy loop (issue 2).
+"""Speed of one servo run per law, estimator and task, against a plain-numpy/scipy loop.
 
 Run:  python benchmarks/bench_runs.py [--repeats 7]
 
-For each law and task it reports the median wall time of ``run_task`` (diagram build,
-simulation, metrics), of the simulation alone, the integrator's steps and derivative
+For each law, estimator and task it reports the median wall time of ``run_task`` (diagram
+build, simulation, metrics), of the simulation alone, the integrator's steps and derivative
 evaluations, µs per derivative evaluation, and the ratio to ``tests/reference_loop.py``
-(the same closed loop in plain numpy, solved by scipy's RK45 with the same tolerances) timed
-in the same process.
+(the same closed loop on the true pose in plain numpy, solved by scipy's RK45 with the same
+tolerances) timed in the same process. The hybrid law is compared with the reference loop of
+the shortest-path law, which it equals on exact data.
 """
 
 from __future__ import annotations
@@ -30,15 +31,23 @@ CASES = [
     ("feature-plane-rotation", 60.0),
     ("general-motion", 60.0),
 ]
-METHODS = ["pbvs", "shortest-path"]
+# (law, estimator, the reference loop's law)
+VARIANTS = [
+    ("pbvs", "true", "pbvs"),
+    ("pbvs", "fiore", "pbvs"),
+    ("shortest-path", "true", "shortest-path"),
+    ("shortest-path", "fiore", "shortest-path"),
+    ("hybrid", "homography", "shortest-path"),
+]
 
 
-def median_time(function, *args, repeats: int) -> tuple[float, object]:
-    """Median wall time of ``function(*args)`` over ``repeats`` calls, and its last value."""
+def median_time(function, *args, repeats: int, **kwargs) -> tuple[float, object]:
+    """Median wall time of ``function(*args, **kwargs)`` over ``repeats`` calls, and its last
+    value."""
     times, value = [], None
     for _ in range(repeats):
         start = time.perf_counter()
-        value = function(*args)
+        value = function(*args, **kwargs)
         times.append(time.perf_counter() - start)
     return statistics.median(times), value
 
@@ -48,24 +57,27 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
     run_task("pbvs", "general-motion", 10.0)  # warm-up: imports and first-call costs
-    header = ("| method | task | amount | run_task ms | simulate ms | steps | derivative evals "
-              "| µs / eval | scipy loop ms | scipy evals | ratio run_task / scipy |")
+    header = ("| method | estimator | task | amount | run_task ms | simulate ms | steps "
+              "| derivative evals | µs / eval | scipy loop ms | scipy evals | ratio to scipy |")
     print(header)
-    print("|---" * 11 + "|")
-    for method in METHODS:
+    print("|---" * 12 + "|")
+    for method, estimator, reference_law in VARIANTS:
         for task, amount in CASES:
-            drake_s, result = median_time(run_task, method, task, amount, repeats=args.repeats)
+            drake_s, result = median_time(run_task, method, task, amount, repeats=args.repeats,
+                                          estimator=estimator)
             sim_s = statistics.median(
-                run_task(method, task, amount).wall_time_s for _ in range(args.repeats)
+                run_task(method, task, amount, estimator=estimator).wall_time_s
+                for _ in range(args.repeats)
             )
             scipy_s, reference = median_time(
-                reference_loop.simulate, method, task, amount, repeats=args.repeats
+                reference_loop.simulate, reference_law, task, amount, repeats=args.repeats
             )
             evals = result.derivative_evaluations
             print(
-                f"| {method} | {task} | {amount:g} | {drake_s * 1e3:.1f} | {sim_s * 1e3:.1f} "
-                f"| {result.integrator_steps} | {evals} | {sim_s / evals * 1e6:.0f} "
-                f"| {scipy_s * 1e3:.1f} | {reference['nfev']} | {drake_s / scipy_s:.2f} |"
+                f"| {method} | {estimator} | {task} | {amount:g} | {drake_s * 1e3:.1f} "
+                f"| {sim_s * 1e3:.1f} | {result.integrator_steps} | {evals} "
+                f"| {sim_s / evals * 1e6:.0f} | {scipy_s * 1e3:.1f} | {reference['nfev']} "
+                f"| {drake_s / scipy_s:.2f} |"
             )
 
 

@@ -18,8 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera
-from drake_vs.estimation.fiore import check_image_points
-from drake_vs.estimation.fiore import _det3
+from drake_vs.estimation.fiore import _det3, check_image_points
 from drake_vs.geometry import DegenerateGeometryError
 
 # Relative singular-value level below which a point configuration has lost rank.
