@@ -5,6 +5,9 @@ import pytest
 from poses import random_camera_pose
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.estimation import HomographyEstimator, decompose_homography, euclidean_homography
@@ -142,3 +145,29 @@ def test_collinear_points_give_no_homography():
         dlt_homography(three_in_a_row, three_in_a_row * 2)
     with pytest.raises(DegenerateGeometryError, match="at least 4"):
         dlt_homography(uv[:3], uv[:3])
+
+
+def test_choice_follows_the_previous_normal():
+    """The reference normal picks among the valid candidates, and the estimator remembers the
+    normal it chose at each step's end (time consistency)."""
+    s_star = project(CAMERA, points_in_camera(X_OD.inverse(), Target().p_OP)).ravel()
+    estimator = HomographyEstimator(camera=CAMERA, desired_image_points=s_star,
+                                    plane_point_indices=[0, 1, 2, 3])
+    X_CO = RigidTransform(RollPitchYaw(0.2, 0.3, 0.1), [0.3, -0.2, 1.4])
+    uv = project(CAMERA, points_in_camera(X_CO, Target().p_OP)).ravel()
+    truth_choice = estimator.estimate(uv, np.array([0.0, 0.0, 1.0])).decomposition
+    H = truth(X_CO)[3]
+    valid = [c for c in decompose_homography(H) if in_front(c, desired_rays())]
+    assert len(valid) == 2
+    other = next(c for c in valid if not np.allclose(c.n_D, truth_choice.n_D))
+    assert np.allclose(estimator.estimate(uv, other.n_D).decomposition.n_D, other.n_D)
+
+    builder = DiagramBuilder()
+    source = builder.AddSystem(ConstantVectorSource(uv))
+    builder.AddSystem(estimator)
+    builder.Connect(source.get_output_port(), estimator.GetInputPort("image_points"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(0.5)
+    context = estimator.GetMyContextFromRoot(simulator.get_context())
+    np.testing.assert_allclose(context.get_abstract_state(0).get_value(), truth_choice.n_D,
+                               atol=1e-12)
