@@ -67,11 +67,15 @@ class Scenario:
     amount: float = 40.0
     # λ, 1/s, for every axis of the law.
     gain: float = 1.0
-    # Pose estimator: "auto" (Fiore's for the position-based laws, as the paper; the
-    # homography for the hybrid law), or "true", "fiore", "homography" (see METHODS).
+    # Pose estimator: "auto" (Fiore's for the position-based laws and Deguchi's, as the
+    # paper; the homography for the hybrid and 2.5-D laws; none for IBVS and partitioned),
+    # or "true", "fiore", "homography", "none" (see METHODS).
     estimator: str = "auto"
-    # The hybrid law's estimate d̂* of the plane's distance from the goal, m; None: exact.
+    # The hybrid and 2.5-D laws' estimate d̂* of the plane's distance from the goal, m;
+    # None: exact.
     goal_distance_estimate_m: float | None = None
+    # IBVS's interaction matrix: at the "current" (true) depths, the "desired" ones, or "mean".
+    ibvs_depth: str = "current"
     sensor: Sensor = dc.field(default_factory=Sensor)
     camera: PinholeCamera = dc.field(default_factory=PinholeCamera)
     target: Target = dc.field(default_factory=Target)
@@ -97,7 +101,8 @@ class Scenario:
         from drake_vs.methods import METHODS
 
         if self.estimator == "auto":
-            return METHODS[self.method].estimators[0]
+            estimators = METHODS[self.method].estimators
+            return estimators[0] if estimators else "none"
         return self.estimator
 
     def infinite_image_plane(self) -> bool:
@@ -120,10 +125,15 @@ class Scenario:
             self.sensor.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
-        allowed = METHODS[self.method].estimators
+        allowed = METHODS[self.method].estimators or ("none",)
         if self.estimator != "auto" and self.estimator not in allowed:
             raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method}; "
                               f"choose one of: auto, {', '.join(allowed)}")
+        from drake_vs.control.ibvs import DEPTH_MODES
+
+        if self.ibvs_depth not in DEPTH_MODES:
+            raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
+                              + ", ".join(DEPTH_MODES))
         if self.goal_distance_estimate_m is not None and not (
             math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
         ):
@@ -154,6 +164,10 @@ class Scenario:
             check_target_for(self.resolved_estimator(), self.target)
         except ValueError as error:
             raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
+        try:  # the law's own requirements on the target and the goal
+            METHODS[self.method].make_controller(self)
+        except ValueError as error:
+            raise ConfigError(f"{self.method}: {error}") from None
 
 
 def load_scenario(

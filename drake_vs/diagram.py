@@ -27,7 +27,7 @@ class ServoLoop:
     diagram: Diagram
     kinematics: CameraKinematics
     projection: CameraProjection
-    estimator: LeafSystem
+    estimator: LeafSystem | None  # None for laws that need no pose estimate
     controller: LeafSystem
     # Loggers, one sample per integrator step: "state" (7), "image_points" (2N, as
     # measured), "V_C" (6).
@@ -43,9 +43,11 @@ def goal_image(scenario: Scenario, X_WD: RigidTransform) -> np.ndarray:
     return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
 
 
-def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem, str]:
-    """The scenario's estimator and the name of the input port it reads."""
+def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem | None, str]:
+    """The scenario's estimator (None for "none") and the name of the input port it reads."""
     name = scenario.resolved_estimator()
+    if name == "none":
+        return None, ""
     if name == "true":
         return TruePoseEstimator(X_WO=X_WO), "X_WC"
     if name == "fiore":
@@ -80,17 +82,24 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
                          frame_period_s=sensor.frame_period_s,
                          noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed),
     )
-    estimator_system, estimator_input = make_estimator(scenario, s_star)
-    estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
-    method = METHODS[scenario.method]
-    controller = builder.AddNamedSystem("controller", method.make_controller(scenario))
-
+    controller = builder.AddNamedSystem(
+        "controller", METHODS[scenario.method].make_controller(scenario))
     X_WC = kinematics.GetOutputPort("X_WC")
     image_points = projection.GetOutputPort("image_points")
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
-    builder.Connect(X_WC if estimator_input == "X_WC" else image_points,
-                    estimator.GetInputPort(estimator_input))
-    builder.Connect(estimator.get_output_port(), controller.GetInputPort(method.input_port))
+    sources = {"image_points": image_points, "depths": projection.GetOutputPort("depths")}
+    estimator_system, estimator_input = make_estimator(scenario, s_star)
+    estimator = None
+    if estimator_system is not None:
+        estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
+        builder.Connect(X_WC if estimator_input == "X_WC" else image_points,
+                        estimator.GetInputPort(estimator_input))
+        sources[estimator.get_output_port().get_name()] = estimator.get_output_port()
+    # Each controller input is fed by name: X_CO or homography from the estimator,
+    # image_points and depths from the camera.
+    for i in range(controller.num_input_ports()):
+        port = controller.get_input_port(i)
+        builder.Connect(sources[port.get_name()], port)
     builder.Connect(controller.GetOutputPort("V_C"), kinematics.GetInputPort("V_C"))
 
     loggers = {}

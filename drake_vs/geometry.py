@@ -134,3 +134,48 @@ def normalised_image_points(p_CP: np.ndarray) -> np.ndarray:
 def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np.ndarray:
     """p_AP = R_AB p_BP + p_AB for N points given as rows (N×3)."""
     return p_BP @ R_AB.T + p_AB
+
+
+def stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+    """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …] (SPEC §1)."""
+    x, y = xy[:, 0], xy[:, 1]
+    inverse_Z = 1.0 / Z
+    L = np.empty((2 * len(xy), 6))
+    L[0::2] = np.column_stack([-inverse_Z, np.zeros_like(x), x * inverse_Z, x * y,
+                               -(1.0 + x * x), y])
+    L[1::2] = np.column_stack([np.zeros_like(x), -inverse_Z, y * inverse_Z, 1.0 + y * y,
+                               -x * y, -x])
+    return L
+
+
+# Relative singular value below which a Jacobian is rank-deficient (a singular configuration).
+SINGULAR_TOLERANCE = 1e-9
+
+
+def pseudo_inverse(A: np.ndarray) -> tuple[np.ndarray, int]:
+    """(A⁺, rank A): the Moore–Penrose pseudo-inverse by SVD, defined at rank loss.
+
+    Singular values below SINGULAR_TOLERANCE × the largest count as zero and are dropped, so
+    A⁺ stays finite when A loses rank; the rank tells the caller that it did.
+    """
+    U, sigma, Vt = np.linalg.svd(A, full_matrices=False)
+    keep = sigma > SINGULAR_TOLERANCE * sigma[0] if sigma[0] > 0.0 else np.zeros(len(sigma), bool)
+    inverse_sigma = np.zeros_like(sigma)
+    inverse_sigma[keep] = 1.0 / sigma[keep]
+    return (Vt.T * inverse_sigma) @ U.T, int(np.count_nonzero(keep))
+
+
+def full_rank_pseudo_inverse(A: np.ndarray, *, what: str) -> np.ndarray:
+    """A⁺ of an m×n Jacobian that a law needs at full column rank n.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) naming ``what`` when A is not finite or has
+            rank below n: the run then ends as ``singular`` instead of integrating NaNs.
+    """
+    if not np.all(np.isfinite(A)):
+        raise DegenerateGeometryError(f"{what} is not finite", reason="singular")
+    A_pinv, rank = pseudo_inverse(A)
+    if rank < A.shape[1]:
+        raise DegenerateGeometryError(f"{what} lost rank ({rank} < {A.shape[1]})",
+                                      reason="singular")
+    return A_pinv

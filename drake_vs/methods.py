@@ -8,7 +8,15 @@ from typing import TYPE_CHECKING
 
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.control import HybridController, PbvsController, ShortestPathController
+from drake_vs.control import (
+    DeguchiController,
+    HybridController,
+    IbvsController,
+    PartitionedController,
+    PbvsController,
+    ShortestPathController,
+    TwoAndHalfDController,
+)
 
 if TYPE_CHECKING:
     from drake_vs.config import Scenario
@@ -16,13 +24,14 @@ if TYPE_CHECKING:
 
 @dc.dataclass(frozen=True)
 class MethodSpec:
-    """A law: how to make its controller from a Scenario, the estimators it can run on (the
-    first is the default), and the name of the controller's input port."""
+    """A law: how to make its controller from a Scenario, and the estimators it can run on
+    (the first is the default; none for the laws that read only the image and depths). The
+    builder connects the controller's inputs by name: ``X_CO`` and ``homography`` from the
+    estimator, ``image_points`` and ``depths`` from the camera projection."""
 
     description: str
     make_controller: Callable[[Scenario], LeafSystem]
     estimators: tuple[str, ...]
-    input_port: str
 
 
 def _pbvs(scenario: Scenario) -> LeafSystem:
@@ -39,11 +48,38 @@ def _hybrid(scenario: Scenario) -> LeafSystem:
                             goal_distance_estimate_m=scenario.goal_distance_estimate_m)
 
 
+def _image_based(controller: type) -> Callable[[Scenario], LeafSystem]:
+    def make(scenario: Scenario) -> LeafSystem:
+        return controller(X_OD=scenario.goal_pose(), gain=scenario.gain,
+                          camera=scenario.camera, target=scenario.target)
+    return make
+
+
+def _ibvs(scenario: Scenario) -> LeafSystem:
+    return IbvsController(X_OD=scenario.goal_pose(), gain=scenario.gain,
+                          camera=scenario.camera, target=scenario.target,
+                          depth_mode=scenario.ibvs_depth)
+
+
+def _two_and_half_d(scenario: Scenario) -> LeafSystem:
+    return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.gain,
+                                 target=scenario.target,
+                                 goal_distance_estimate_m=scenario.goal_distance_estimate_m)
+
+
 METHODS: dict[str, MethodSpec] = {
     "pbvs": MethodSpec("position-based visual servoing (SPEC §3 law 1)", _pbvs,
-                       ("fiore", "true"), "X_CO"),
+                       ("fiore", "true")),
     "shortest-path": MethodSpec("the paper's shortest-path law (SPEC §3 law 2)",
-                                _shortest_path, ("fiore", "true"), "X_CO"),
+                                _shortest_path, ("fiore", "true")),
     "hybrid": MethodSpec("the paper's hybrid homography law (SPEC §3 law 3)", _hybrid,
-                         ("homography",), "homography"),
+                         ("homography",)),
+    "deguchi": MethodSpec("Deguchi (1998): shortest-path translation, image-Jacobian "
+                          "rotation (SPEC §3 law 4)", _image_based(DeguchiController),
+                          ("fiore", "true")),
+    "ibvs": MethodSpec("image-based visual servoing (SPEC §3 law 5)", _ibvs, ()),
+    "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (SPEC §3 law 6)",
+                       _two_and_half_d, ("homography",)),
+    "partitioned": MethodSpec("partitioned IBVS, Corke and Hutchinson 2001 (SPEC §3 law 7)",
+                              _image_based(PartitionedController), ()),
 }

@@ -110,7 +110,7 @@ def diagram_variants() -> dict[str, tuple[str, str]]:
     return {
         method if i == 0 else f"{method}-{estimator}": (method, estimator)
         for method, spec in METHODS.items()
-        for i, estimator in enumerate(spec.estimators)
+        for i, estimator in enumerate(spec.estimators or ("none",))
     }
 
 

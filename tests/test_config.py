@@ -80,6 +80,10 @@ def test_missing_file_is_a_config_error(tmp_path):
         ({"method": "pbvs", "estimator": "homography"}, "does not serve pbvs"),
         ({"goal_distance_estimate_m": 0.0}, "goal_distance_estimate_m"),
         ({"sensor": {"frame_period_s": -0.1}}, "frame_period_s"),
+        ({"method": "partitioned", "target": {"points_O": [[0, 0, 0], [1, 0, 0], [2, 0, 0]],
+                                               "plane_point_indices": [0, 1, 2]}}, "area"),
+        ({"method": "ibvs", "ibvs_depth": "guess"}, "ibvs_depth"),
+        ({"method": "ibvs", "estimator": "fiore"}, "does not serve ibvs"),
     ],
 )
 def test_invalid_scenarios_are_rejected(overrides, message):

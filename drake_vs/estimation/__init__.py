@@ -11,7 +11,7 @@ from drake_vs.estimation.homography import (
 )
 from drake_vs.estimation.true_pose import TruePoseEstimator
 
-ESTIMATORS = ("true", "fiore", "homography")
+ESTIMATORS = ("true", "fiore", "homography", "none")
 
 
 def check_target_for(estimator: str, target: Target) -> None:

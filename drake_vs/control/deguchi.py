@@ -1,0 +1,55 @@
+"""Deguchi's decoupled law (SPEC §3 law 4; Deguchi 1998): translation on the shortest path,
+rotation by the image Jacobian, v = λ p_CD, ω = L_ω⁺ (−λ (s − s*) − L_v v), with L stacked
+over all points at their true depths (as the paper evaluates it)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+
+from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.image_based import ImageBasedController
+from drake_vs.geometry import full_rank_pseudo_inverse, stacked_interaction_matrix
+
+
+def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
+                     gain: float) -> np.ndarray:
+    """V_C of Deguchi's law (SPEC §3 law 4).
+
+    Args:
+        xy, xy_star: current and desired normalised image points (N×2).
+        Z: the current depths (N,), metres.
+        p_CD: the goal's position in C (from a pose estimate), metres.
+        gain: λ, 1/s.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when L_ω (2N×3) loses rank.
+    """
+    L = stacked_interaction_matrix(xy, Z)
+    v = gain * np.asarray(p_CD, dtype=float)
+    target_rate = -gain * (xy - xy_star).ravel() - L[:, :3] @ v
+    w = full_rank_pseudo_inverse(L[:, 3:], what="Deguchi's rotation Jacobian L_ω") @ target_rate
+    return np.concatenate([v, w])
+
+
+class DeguchiController(ImageBasedController):
+    """Deguchi's law: ``image_points`` + ``depths`` + ``X_CO`` → ``V_C``.
+
+    Ports: those of ImageBasedController, and
+        input ``X_CO``: abstract RigidTransform, the pose estimate that gives p_CD.
+
+    Args:
+        X_OD: the goal pose (gives s* and, with X_CO, p_CD = X_CO X_OD).
+        gain: λ in 1/s.
+        camera, target: the intrinsics and the target.
+    """
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
+                 camera: PinholeCamera | None = None, target: Target | None = None) -> None:
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+        self._X_CO = self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+
+    def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        p_CD = self._X_CO.Eval(context).multiply(self.X_OD.translation())
+        return deguchi_velocity(xy, Z, self.xy_star, p_CD, self.gain)

@@ -1,0 +1,69 @@
+"""Image-based visual servoing (SPEC §3 law 5; Hutchinson, Hager and Corke 1996; Chaumette
+1998): V_C = −λ L̂⁺ (s − s*), s the normalised image points."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.image_based import ImageBasedController
+from drake_vs.geometry import full_rank_pseudo_inverse, stacked_interaction_matrix
+
+DEPTH_MODES = ("current", "desired", "mean")
+
+
+def ibvs_interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,
+                            Z_star: np.ndarray, depth_mode: str) -> np.ndarray:
+    """L̂ (2N×6): at the current points and depths ("current"), at the goal's ("desired"),
+    or the mean of the two, ½ (L(s, Z) + L(s*, Z*)) ("mean", Malis 2004)."""
+    if depth_mode == "current":
+        return stacked_interaction_matrix(xy, Z)
+    if depth_mode == "desired":
+        return stacked_interaction_matrix(xy_star, Z_star)
+    if depth_mode == "mean":
+        return 0.5 * (stacked_interaction_matrix(xy, Z)
+                      + stacked_interaction_matrix(xy_star, Z_star))
+    raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
+                     + ", ".join(DEPTH_MODES))
+
+
+def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np.ndarray,
+                  gain: float, depth_mode: str = "current") -> np.ndarray:
+    """V_C = −λ L̂⁺ (s − s*) (SPEC §3 law 5).
+
+    Args:
+        xy, xy_star: current and desired normalised image points (N×2).
+        Z, Z_star: their depths (N,), metres.
+        gain: λ, 1/s.
+        depth_mode: which interaction matrix, see ``ibvs_interaction_matrix``.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when L̂ loses rank (e.g. collinear points).
+    """
+    L = ibvs_interaction_matrix(xy, Z, xy_star, Z_star, depth_mode)
+    return -gain * full_rank_pseudo_inverse(L, what="the IBVS interaction matrix") @ (
+        (xy - xy_star).ravel())
+
+
+class IbvsController(ImageBasedController):
+    """IBVS: ``image_points`` + ``depths`` → ``V_C`` (ports as ImageBasedController).
+
+    Args:
+        X_OD: the goal pose (gives s* and Z*).
+        gain: λ in 1/s.
+        camera, target: the intrinsics and the target.
+        depth_mode: "current" (the true current depths), "desired" or "mean".
+    """
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
+                 camera: PinholeCamera | None = None, target: Target | None = None,
+                 depth_mode: str = "current") -> None:
+        if depth_mode not in DEPTH_MODES:
+            raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
+                             + ", ".join(DEPTH_MODES))
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+        self.depth_mode = depth_mode
+
+    def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        return ibvs_velocity(xy, Z, self.xy_star, self.Z_star, self.gain, self.depth_mode)

@@ -1,0 +1,106 @@
+"""Partitioned IBVS of Corke and Hutchinson (2001) (SPEC §3 law 7).
+
+The optical-axis rotation and translation are taken out of the image Jacobian and driven by
+two image features: ω_z by the angle θ of the longest segment between two feature points
+(θ̇ = −ω_z for any image, so ω_z = λ wrap(θ − θ*)), and v_z by σ, the square root of the
+area of the target's image polygon (σ ∝ 1/Z for a plane, so v_z = λ Z̄ ln(σ*/σ) with Z̄ the
+mean depth makes ln Z decay as e^(−λt) for a fronto-parallel plane; Corke and Hutchinson
+used the linear σ* − σ with a tuned gain). The other four axes are IBVS with the z-axis
+motion compensated: (v_x, v_y, ω_x, ω_y) = L_xy⁺ (−λ (s − s*) − L_z (v_z, ω_z)). Their
+repulsive potential at the image border is not part of the law here.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.math import RigidTransform
+
+from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.image_based import ImageBasedController
+from drake_vs.geometry import (
+    DegenerateGeometryError,
+    full_rank_pseudo_inverse,
+    stacked_interaction_matrix,
+)
+
+XY_COLUMNS = [0, 1, 3, 4]  # v_x, v_y, ω_x, ω_y
+Z_COLUMNS = [2, 5]  # v_z, ω_z
+
+
+def polygon_area(xy: np.ndarray) -> float:
+    """Signed area of the polygon with vertices xy (K×2) in order (shoelace formula)."""
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(x @ np.roll(y, -1) - y @ np.roll(x, -1))
+
+
+def segment_angle(xy: np.ndarray, segment: tuple[int, int]) -> float:
+    """Angle in the image of the segment from point segment[0] to point segment[1]."""
+    i, j = segment
+    return math.atan2(xy[j, 1] - xy[i, 1], xy[j, 0] - xy[i, 0])
+
+
+def longest_segment(xy: np.ndarray) -> tuple[int, int]:
+    """The pair of points farthest apart in an image (N×2)."""
+    distances = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2)
+    i, j = np.unravel_index(int(np.argmax(distances)), distances.shape)
+    return (int(min(i, j)), int(max(i, j)))
+
+
+def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gain: float, *,
+                         segment: tuple[int, int], polygon: np.ndarray) -> np.ndarray:
+    """V_C of the partitioned law (Corke and Hutchinson 2001), see the module docstring.
+
+    Args:
+        xy, xy_star: current and desired normalised image points (N×2).
+        Z: the current depths (N,), metres.
+        gain: λ, 1/s.
+        segment: the two points whose segment angle drives ω_z.
+        polygon: indices of the points whose polygon's area drives v_z, in order.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when the image polygon degenerates or the
+            four-axis Jacobian loses rank.
+    """
+    area, area_star = abs(polygon_area(xy[polygon])), abs(polygon_area(xy_star[polygon]))
+    if not (area > 0.0 and area_star > 0.0):
+        raise DegenerateGeometryError("partitioned law: the image polygon has no area",
+                                      reason="singular")
+    angle_error = segment_angle(xy, segment) - segment_angle(xy_star, segment)
+    angle_error = math.remainder(angle_error, 2.0 * math.pi)  # wrapped to [−π, π]
+    w_z = gain * angle_error
+    v_z = gain * float(np.mean(Z)) * 0.5 * math.log(area_star / area)  # ln(σ*/σ)
+    L = stacked_interaction_matrix(xy, Z)
+    rate = -gain * (xy - xy_star).ravel() - L[:, Z_COLUMNS] @ np.array([v_z, w_z])
+    v_x, v_y, w_x, w_y = (full_rank_pseudo_inverse(
+        L[:, XY_COLUMNS], what="the partitioned law's four-axis Jacobian") @ rate).tolist()
+    return np.array([v_x, v_y, v_z, w_x, w_y, w_z])
+
+
+class PartitionedController(ImageBasedController):
+    """The partitioned law: ``image_points`` + ``depths`` → ``V_C``.
+
+    Args:
+        X_OD: the goal pose (gives s*).
+        gain: λ in 1/s.
+        camera, target: the intrinsics and the target; the polygon is the target's
+            ``plane_point_indices`` in order, and the segment is the longest in the goal
+            image, fixed so that ω_z never switches between segments.
+    """
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
+                 camera: PinholeCamera | None = None, target: Target | None = None) -> None:
+        target = target if target is not None else Target()
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+        self.polygon = np.asarray(target.plane_point_indices, dtype=int)
+        if len(self.polygon) < 3 or np.any(self.polygon >= self.count) or not abs(
+            polygon_area(self.xy_star[self.polygon])
+        ) > 0.0:
+            raise ValueError("partitioned law: plane_point_indices must name >= 3 points "
+                             "whose goal image encloses an area")
+        self.segment = longest_segment(self.xy_star)
+
+    def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        return partitioned_velocity(xy, Z, self.xy_star, self.gain, segment=self.segment,
+                                    polygon=self.polygon)

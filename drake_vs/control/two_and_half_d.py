@@ -1,0 +1,117 @@
+"""2-1/2-D visual servoing (SPEC §3 law 6; Malis, Chaumette and Boudet 1999).
+
+Task e = (x − x*, y − y*, log ρ, θu) for a reference point with normalised image (x, y) and
+depth ratio ρ = Z/Z*, and θu of R_CD. Its interaction matrix is upper block-triangular,
+ė = [[L_v / Z, L_vω], [0, L_θω]] V_C with L_v = [[−1, 0, x], [0, −1, y], [0, 0, −1]] and
+L_vω = [[x y, −(1 + x²), y], [1 + y², −x y, −x], [−y, x, 0]], and L_θω θu = −θu under
+Ṙ_CD = −[ω]× R_CD. So ω = λ θu (as PBVS) and v = Z L_v⁻¹ (−λ e_v − L_vω ω) make every
+component decay as e^(−λt): the reference point moves on a straight line in the image.
+Everything comes from the homography (no 3-D model): R_CD and p_CD/d* from its
+decomposition, the reference point's image m ∝ H m*, and, with n = R_CD n_D (paper eq. 12),
+ρ = (1 + nᵀ p_CD/d*) (n_Dᵀ m*) / (nᵀ m). Only Ẑ* = d̂* / (n_Dᵀ m*) needs the goal distance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from drake_vs.camera import Target
+from drake_vs.control.hybrid import PRINCIPAL_RAY, plane_distance_from_goal
+from drake_vs.control.pose_based import check_gain
+from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
+from drake_vs.geometry import DegenerateGeometryError, theta_u
+
+
+def two_and_half_d_velocity(
+    x: float, y: float, x_star: float, y_star: float, depth_ratio: float, R_CD: np.ndarray,
+    Z_star: float, gain: float
+) -> np.ndarray:
+    """V_C of 2.5-D visual servoing for one reference point (Malis et al. 1999).
+
+    Args:
+        x, y: the reference point's current normalised image; x_star, y_star: its goal image.
+        depth_ratio: ρ = Z / Z*.
+        R_CD: the rotation of the goal frame in C (3×3).
+        Z_star: the (estimated) depth of the reference point at the goal, metres.
+        gain: λ, 1/s.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) for a non-positive depth ratio.
+    """
+    if not (math.isfinite(depth_ratio) and depth_ratio > 0.0):
+        raise DegenerateGeometryError(f"2.5-D: depth ratio {depth_ratio:.3g} is not positive",
+                                      reason="singular")
+    w_x, w_y, w_z = (gain * theta_u(R_CD)).tolist()
+    # b = −λ e_v − L_vω ω.
+    b_x = -gain * (x - x_star) - (x * y * w_x - (1.0 + x * x) * w_y + y * w_z)
+    b_y = -gain * (y - y_star) - ((1.0 + y * y) * w_x - x * y * w_y - x * w_z)
+    b_z = -gain * math.log(depth_ratio) - (-y * w_x + x * w_y)
+    # v = Z L_v⁻¹ b, with L_v⁻¹ = [[−1, 0, −x], [0, −1, −y], [0, 0, −1]].
+    Z = depth_ratio * Z_star
+    return np.array([Z * (-b_x - x * b_z), Z * (-b_y - y * b_z), -Z * b_z, w_x, w_y, w_z])
+
+
+def reference_point_from_homography(
+    H: np.ndarray, decomposition: HomographyDecomposition, ray_D: np.ndarray
+) -> tuple[float, float, float]:
+    """(x, y, ρ) of the plane point on the goal-view ray ``ray_D`` = (x*, y*, 1)."""
+    m_x, m_y, m_z = (H @ ray_D).tolist()
+    if not abs(m_z) > 1e-12:
+        raise DegenerateGeometryError("2.5-D: the reference point lies in the image plane",
+                                      reason="singular")
+    m = np.array([m_x / m_z, m_y / m_z, 1.0])
+    n_C = decomposition.R_CD @ decomposition.n_D
+    ratio = (1.0 + float(n_C @ decomposition.t_CD)) * float(decomposition.n_D @ ray_D) / float(
+        n_C @ m)
+    return float(m[0]), float(m[1]), ratio
+
+
+class TwoAndHalfDController(LeafSystem):
+    """2.5-D visual servoing: ``homography`` → ``V_C``.
+
+    Ports:
+        input  ``homography``: abstract HomographyEstimate, from a HomographyEstimator.
+        output ``V_C``: vector 6, the camera twist [v (m/s); ω (rad/s)] in C.
+
+    Args:
+        X_OD: the goal pose; with ``target`` it gives the default d̂* (the true d*).
+        gain: λ in 1/s.
+        target: the target, whose coplanar points define the plane.
+        goal_distance_estimate_m: d̂*, metres; None for the true d*.
+        reference_ray_D: the reference point's goal-view ray (x*, y*, 1); default the plane
+            point seen at the principal point (the object origin in SPEC §2's set-up).
+    """
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
+                 target: Target | None = None, goal_distance_estimate_m: float | None = None,
+                 reference_ray_D: np.ndarray = PRINCIPAL_RAY) -> None:
+        super().__init__()
+        self._gain = check_gain(gain)
+        if goal_distance_estimate_m is None:
+            goal_distance_estimate_m = plane_distance_from_goal(X_OD, target or Target())
+        if not (math.isfinite(goal_distance_estimate_m) and goal_distance_estimate_m > 0):
+            raise ValueError("goal_distance_estimate_m must be a finite positive distance, "
+                             f"got {goal_distance_estimate_m}")
+        self._ray_D = np.asarray(reference_ray_D, dtype=float)
+        self._goal_distance = float(goal_distance_estimate_m)
+        self._homography = self.DeclareAbstractInputPort(
+            "homography",
+            AbstractValue.Make(HomographyEstimate(np.eye(3), HomographyDecomposition(
+                np.eye(3), np.zeros(3), PRINCIPAL_RAY))),
+        )
+        self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
+                                     prerequisites_of_calc={self._homography.ticket()})
+
+    def _calc_V_C(self, context, output) -> None:
+        estimate = self._homography.Eval(context)
+        decomposition = estimate.decomposition
+        x, y, ratio = reference_point_from_homography(estimate.H, decomposition, self._ray_D)
+        Z_star = self._goal_distance / float(decomposition.n_D @ self._ray_D)
+        output.SetFromVector(two_and_half_d_velocity(
+            x, y, self._ray_D[0], self._ray_D[1], ratio, decomposition.R_CD, Z_star, self._gain
+        ))
