@@ -7,7 +7,8 @@ build, simulation, metrics), of the simulation alone, the integrator's steps and
 evaluations, µs per derivative evaluation, and the ratio to ``tests/reference_loop.py``
 (the same closed loop on the true pose in plain numpy, solved by scipy's RK45 with the same
 tolerances) timed in the same process. The hybrid law is compared with the reference loop of
-the shortest-path law, which it equals on exact data.
+the shortest-path law, which it equals on exact data; the comparison laws have no reference
+loop.
 """
 
 from __future__ import annotations
@@ -38,6 +39,10 @@ VARIANTS = [
     ("shortest-path", "true", "shortest-path"),
     ("shortest-path", "fiore", "shortest-path"),
     ("hybrid", "homography", "shortest-path"),
+    ("deguchi", "fiore", None),
+    ("ibvs", "none", None),
+    ("2.5d", "homography", None),
+    ("partitioned", "none", None),
 ]
 
 
@@ -58,9 +63,10 @@ def main() -> None:
     args = parser.parse_args()
     run_task("pbvs", "general-motion", 10.0)  # warm-up: imports and first-call costs
     header = ("| method | estimator | task | amount | run_task ms | simulate ms | steps "
-              "| derivative evals | µs / eval | scipy loop ms | scipy evals | ratio to scipy |")
+              "| derivative evals | µs / eval | scipy loop ms | scipy evals | ratio to scipy "
+              "| termination |")
     print(header)
-    print("|---" * 12 + "|")
+    print("|---" * 13 + "|")
     for method, estimator, reference_law in VARIANTS:
         for task, amount in CASES:
             drake_s, result = median_time(run_task, method, task, amount, repeats=args.repeats,
@@ -69,15 +75,19 @@ def main() -> None:
                 run_task(method, task, amount, estimator=estimator).wall_time_s
                 for _ in range(args.repeats)
             )
-            scipy_s, reference = median_time(
-                reference_loop.simulate, reference_law, task, amount, repeats=args.repeats
-            )
             evals = result.derivative_evaluations
+            scipy_cells = "— | — | —"
+            if reference_law is not None:
+                scipy_s, reference = median_time(
+                    reference_loop.simulate, reference_law, task, amount, repeats=args.repeats
+                )
+                scipy_cells = (f"{scipy_s * 1e3:.1f} | {reference['nfev']} "
+                               f"| {drake_s / scipy_s:.2f}")
             print(
                 f"| {method} | {estimator} | {task} | {amount:g} | {drake_s * 1e3:.1f} "
                 f"| {sim_s * 1e3:.1f} | {result.integrator_steps} | {evals} "
-                f"| {sim_s / evals * 1e6:.0f} | {scipy_s * 1e3:.1f} | {reference['nfev']} "
-                f"| {drake_s / scipy_s:.2f} |"
+                f"| {sim_s / evals * 1e6:.0f} | {scipy_cells} | "
+                f"{result.metrics.termination} |"
             )
 
 

@@ -14,7 +14,15 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.control import HybridController, PbvsController, ShortestPathController
+from drake_vs.control import (
+    DeguchiController,
+    HybridController,
+    IbvsController,
+    PartitionedController,
+    PbvsController,
+    ShortestPathController,
+    TwoAndHalfDController,
+)
 from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.projection import CameraProjection, points_in_camera, project
@@ -39,6 +47,21 @@ def per_evaluation_us(system, input_value, output_name: str, repeats: int) -> fl
     best = [min(timeit.repeat(f, number=repeats, repeat=5)) / repeats * 1e6
             for f in (fix_and_evaluate, fix_only)]
     return best[0] - best[1]
+
+
+def image_law_us(system, uv, depths, extra: dict, repeats: int) -> float:
+    """µs of V_C for a law reading image_points and depths (and maybe X_CO)."""
+    context = system.CreateDefaultContext()
+    system.GetInputPort("depths").FixValue(context, depths)
+    for name, value in extra.items():
+        system.GetInputPort(name).FixValue(context, value)
+    port, output = system.GetInputPort("image_points"), system.GetOutputPort("V_C")
+
+    def best(function) -> float:
+        return min(timeit.repeat(function, number=repeats, repeat=5)) / repeats * 1e6
+
+    return best(lambda: (port.FixValue(context, uv), output.Eval(context))) - best(
+        lambda: port.FixValue(context, uv))
 
 
 def kinematics_us(repeats: int) -> tuple[float, float]:
@@ -81,11 +104,20 @@ def main() -> None:
          AbstractValue.Make(X_WC.inverse()), "V_C"),
         ("HybridController.V_C", HybridController(X_OD=X_OD), AbstractValue.Make(estimate),
          "V_C"),
+        ("TwoAndHalfDController.V_C", TwoAndHalfDController(X_OD=X_OD),
+         AbstractValue.Make(estimate), "V_C"),
     ]
+    depths = points_in_camera(X_WC.inverse(), TARGET.p_OP)[:, 2]
+    image_laws = [("IbvsController.V_C", IbvsController(X_OD=X_OD), {}),
+                  ("PartitionedController.V_C", PartitionedController(X_OD=X_OD), {}),
+                  ("DeguchiController.V_C", DeguchiController(X_OD=X_OD),
+                   {"X_CO": AbstractValue.Make(X_WC.inverse())})]
     print("| system output | µs per evaluation |")
     print("|---|---|")
     for name, system, value, output in cases:
         print(f"| {name} | {per_evaluation_us(system, value, output, args.repeats):.1f} |")
+    for name, system, extra in image_laws:
+        print(f"| {name} | {image_law_us(system, uv, depths, extra, args.repeats):.1f} |")
     pose_us, rate_us = kinematics_us(args.repeats)
     print(f"| CameraKinematics.X_WC | {pose_us:.1f} |")
     print(f"| CameraKinematics time derivatives | {rate_us:.1f} |")

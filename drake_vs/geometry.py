@@ -140,12 +140,14 @@ def stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
     """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …] (SPEC §1)."""
     x, y = xy[:, 0], xy[:, 1]
     inverse_Z = 1.0 / Z
-    L = np.empty((2 * len(xy), 6))
-    L[0::2] = np.column_stack([-inverse_Z, np.zeros_like(x), x * inverse_Z, x * y,
-                               -(1.0 + x * x), y])
-    L[1::2] = np.column_stack([np.zeros_like(x), -inverse_Z, y * inverse_Z, 1.0 + y * y,
-                               -x * y, -x])
-    return L
+    L = np.zeros((len(xy), 2, 6))
+    L[:, 0, 0] = L[:, 1, 1] = -inverse_Z
+    L[:, 0, 2], L[:, 1, 2] = x * inverse_Z, y * inverse_Z
+    L[:, 0, 3] = L[:, 1, 4] = x * y
+    L[:, 1, 4] *= -1.0
+    L[:, 0, 4], L[:, 1, 3] = -(1.0 + x * x), 1.0 + y * y
+    L[:, 0, 5], L[:, 1, 5] = y, -x
+    return L.reshape(-1, 6)
 
 
 # Relative singular value below which a Jacobian is rank-deficient (a singular configuration).

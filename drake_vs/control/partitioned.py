@@ -32,7 +32,7 @@ Z_COLUMNS = [2, 5]  # v_z, ω_z
 def polygon_area(xy: np.ndarray) -> float:
     """Signed area of the polygon with vertices xy (K×2) in order (shoelace formula)."""
     x, y = xy[:, 0], xy[:, 1]
-    return 0.5 * float(x @ np.roll(y, -1) - y @ np.roll(x, -1))
+    return 0.5 * float(x[:-1] @ y[1:] - y[:-1] @ x[1:] + x[-1] * y[0] - y[-1] * x[0])
 
 
 def segment_angle(xy: np.ndarray, segment: tuple[int, int]) -> float:
