@@ -11,7 +11,9 @@ from drake_vs.api import scenario_with
 from drake_vs.config import ConfigError, Scenario, load_scenario
 from drake_vs.methods import METHODS
 from drake_vs.render import RenderError, stale_method_diagrams, write_method_diagrams
+from drake_vs.reproduce import EXPERIMENTS, experiment, reproduce
 from drake_vs.simulate import RunResult, run
+from drake_vs.study import Study, load_study
 from drake_vs.tasks import TASKS
 
 # Representative amounts for the showcase: one run per task and law.
@@ -54,6 +56,19 @@ def _parser() -> argparse.ArgumentParser:
                           help="folder for <method>.svg (default: ./diagrams)")
     diagrams.add_argument("--check", action="store_true",
                           help="write nothing; exit 1 if any SVG is missing or out of date")
+
+    reproduce = commands.add_parser(
+        "reproduce", help="every law on every task: the table, the paper's figures, REPORT.md")
+    experiment = commands.add_parser("experiment", help="one of the paper's figures")
+    experiment.add_argument("name", help="one of: " + ", ".join(EXPERIMENTS))
+    for sub in (reproduce, experiment):
+        sub.add_argument("--config", type=Path, help="a YAML file of Study fields")
+        sub.add_argument("--set", dest="overrides", action="append", default=[],
+                         metavar="YAML", help="YAML text of Study fields, after --config")
+        sub.add_argument("--out", type=Path, default=Path("results"),
+                         help="results folder (default: ./results)")
+        sub.add_argument("--workers", type=int, default=None,
+                         help="worker processes (default: the study's, 0 = one per core)")
 
     showcase = commands.add_parser(
         "showcase", help="both laws on every task, as a table, and the diagrams"
@@ -123,11 +138,51 @@ def _command_showcase(args: argparse.Namespace) -> int:
     return 0
 
 
+def _study(args: argparse.Namespace) -> Study:
+    study = load_study(filename=args.config) if args.config else load_study()
+    for text in args.overrides:
+        study = _layer_study(study, text)
+    if args.workers is not None:
+        study.workers = args.workers
+    study.validate()
+    return study
+
+
+def _layer_study(study: Study, text: str) -> Study:
+    from pydrake.common.yaml import yaml_load_typed
+
+    try:
+        return yaml_load_typed(schema=Study, data=text, defaults=study)
+    except Exception as error:
+        raise ConfigError(f"study configuration: {str(error).strip().splitlines()[0]}"
+                          ) from None
+
+
+def _command_reproduce(args: argparse.Namespace) -> int:
+    outputs = reproduce(_study(args), args.out)
+    print(f"table:  {outputs.table} ({len(outputs.results.rows)} runs, "
+          f"{outputs.results.ran} simulated now)")
+    print(f"report: {outputs.report}")
+    for path in outputs.figures:
+        print(f"figure: {path}")
+    return 0
+
+
+def _command_experiment(args: argparse.Namespace) -> int:
+    if args.name not in EXPERIMENTS:
+        raise ConfigError(f"unknown experiment {args.name!r}; choose one of: "
+                          + ", ".join(EXPERIMENTS))
+    for path in experiment(_study(args), args.name, args.out):
+        print(f"figure: {path}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input)."""
     args = _parser().parse_args(argv)
     command = {"run": _command_run, "diagrams": _command_diagrams,
-               "showcase": _command_showcase}[args.command]
+               "showcase": _command_showcase, "reproduce": _command_reproduce,
+               "experiment": _command_experiment}[args.command]
     try:
         return command(args)
     except (ConfigError, RenderError, OSError) as error:
