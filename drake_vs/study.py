@@ -244,6 +244,8 @@ def execute(study: Study, *, results_dir: Path, label: str = "runs") -> StudyRes
     start = time.perf_counter()
     cache = results_dir / "cache"
     cache.mkdir(parents=True, exist_ok=True)
+    for leftover in cache.glob(".*"):  # temporary files of a write that was killed
+        leftover.unlink(missing_ok=True)
     fingerprint = code_fingerprint()
     jobs: dict[str, tuple[Scenario, bool]] = {}
     for scenario in study.scenarios():
