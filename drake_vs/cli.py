@@ -70,6 +70,19 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--workers", type=int, default=None,
                          help="worker processes (default: the study's, 0 = one per core)")
 
+    study = commands.add_parser(
+        "study", help="convergence-domain and robustness studies on Dask")
+    study.add_argument("--config", type=Path, help="a YAML file of StudyFile fields "
+                       "(domain:, robustness:, dask:)")
+    study.add_argument("--set", dest="overrides", action="append", default=[],
+                       metavar="YAML", help="YAML text of StudyFile fields, after --config")
+    study.add_argument("--scheduler", default=None,
+                       help="a Dask scheduler address; default: a LocalCluster here")
+    study.add_argument("--workers", type=int, default=None,
+                       help="LocalCluster worker processes (0 = one per core)")
+    study.add_argument("--out", type=Path, default=Path("results"),
+                       help="results folder (default: ./results)")
+
     showcase = commands.add_parser(
         "showcase", help="both laws on every task, as a table, and the diagrams"
     )
@@ -177,12 +190,25 @@ def _command_experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_study(args: argparse.Namespace) -> int:
+    from drake_vs.studies import load_study_file, run_studies
+
+    study = load_study_file(filename=args.config, data=args.overrides)
+    if args.scheduler is not None:
+        study.dask.scheduler = args.scheduler
+    if args.workers is not None:
+        study.dask.workers = args.workers
+    for path in run_studies(study, args.out):
+        print(path)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input)."""
     args = _parser().parse_args(argv)
     command = {"run": _command_run, "diagrams": _command_diagrams,
                "showcase": _command_showcase, "reproduce": _command_reproduce,
-               "experiment": _command_experiment}[args.command]
+               "experiment": _command_experiment, "study": _command_study}[args.command]
     try:
         return command(args)
     except (ConfigError, RenderError, OSError) as error:

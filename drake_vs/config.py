@@ -36,8 +36,11 @@ def default_X_OD() -> Transform:
 class Sensor:
     """How the camera measures: continuous and ideal by default (as the paper)."""
 
-    # None: a continuous ideal camera; otherwise images are taken every this many seconds.
+    # None: a continuous ideal camera; otherwise images are taken every this many seconds
+    # (a ZeroOrderHold on the image points and depths).
     frame_period_s: float | None = None
+    # Latency, whole frames between taking an image and its use (a DiscreteTimeDelay).
+    latency_frames: int = 0
     # Gaussian noise on each pixel coordinate, px (needs a frame period when non-zero).
     noise_std_px: float = 0.0
     # Seed of the noise: the same seed gives the same noise.
@@ -54,6 +57,38 @@ class Sensor:
         if self.noise_std_px > 0 and self.frame_period_s is None:
             raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
                              "once per frame)")
+        if not (isinstance(self.latency_frames, int) and self.latency_frames >= 0):
+            raise ValueError(f"sensor.latency_frames must be a whole number >= 0, got "
+                             f"{self.latency_frames!r}")
+        if self.latency_frames > 0 and self.frame_period_s is None:
+            raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
+
+
+@dc.dataclass
+class Calibration:
+    """How wrong the intrinsics are that the estimators and laws use (the camera that takes
+    the images keeps the true ones)."""
+
+    # The assumed focal length is the true one times this.
+    focal_scale: float = 1.0
+    # The assumed principal point is the true one plus this, px.
+    principal_point_offset_px: list[float] = dc.field(default_factory=lambda: [0.0, 0.0])
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first invalid field."""
+        if not (math.isfinite(self.focal_scale) and self.focal_scale > 0):
+            raise ValueError(f"calibration.focal_scale must be > 0, got {self.focal_scale}")
+        offset = self.principal_point_offset_px
+        if len(offset) != 2 or not all(math.isfinite(v) for v in offset):
+            raise ValueError("calibration.principal_point_offset_px needs 2 finite values")
+
+    def assumed(self, camera: PinholeCamera) -> PinholeCamera:
+        """The intrinsics the estimators and laws believe in."""
+        return dc.replace(
+            camera, focal_px=camera.focal_px * self.focal_scale,
+            principal_point_px=[c + o for c, o in zip(camera.principal_point_px,
+                                                      self.principal_point_offset_px,
+                                                      strict=True)])
 
 
 @dc.dataclass
@@ -74,13 +109,19 @@ class Scenario:
     # The hybrid and 2.5-D laws' estimate d̂* of the plane's distance from the goal, m;
     # None: exact.
     goal_distance_estimate_m: float | None = None
+    # d̂* is that estimate (or the exact value) times this: an error of the estimate.
+    goal_distance_scale: float = 1.0
     # IBVS's interaction matrix: at the "current" (true) depths, the "desired" ones, or "mean".
     ibvs_depth: str = "current"
     sensor: Sensor = dc.field(default_factory=Sensor)
+    calibration: Calibration = dc.field(default_factory=Calibration)
     camera: PinholeCamera = dc.field(default_factory=PinholeCamera)
     target: Target = dc.field(default_factory=Target)
     # Goal pose of the camera in the target frame O; W = O (SPEC §2).
     X_OD: Transform = dc.field(default_factory=default_X_OD)
+    # The initial camera pose in the goal frame D; None for the task's (SPEC §6). When given,
+    # task and amount only label the run.
+    initial_pose_D: Transform | None = None
     # Simulated horizon, s.
     horizon_s: float = 30.0
     # Convergence: mean pixel distance to the goal features below this, px.
@@ -95,6 +136,10 @@ class Scenario:
     def goal_pose(self) -> RigidTransform:
         """X_OD as a RigidTransform."""
         return self.X_OD.GetDeterministicValue()
+
+    def assumed_camera(self) -> PinholeCamera:
+        """The intrinsics that the estimators and laws use (calibration errors applied)."""
+        return self.calibration.assumed(self.camera)
 
     def resolved_estimator(self) -> str:
         """The estimator actually used: "auto" resolved for the method."""
@@ -123,6 +168,7 @@ class Scenario:
             self.camera.validate()
             self.target.validate()
             self.sensor.validate()
+            self.calibration.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
         allowed = METHODS[self.method].estimators or ("none",)
@@ -134,6 +180,15 @@ class Scenario:
         if self.ibvs_depth not in DEPTH_MODES:
             raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
                               + ", ".join(DEPTH_MODES))
+        if not (math.isfinite(self.goal_distance_scale) and self.goal_distance_scale > 0):
+            raise ConfigError(f"goal_distance_scale must be > 0, got {self.goal_distance_scale}")
+        if self.initial_pose_D is not None:
+            try:
+                X_DC = self.initial_pose_D.GetDeterministicValue()
+            except Exception as error:
+                raise ConfigError(f"initial_pose_D: {error}") from None
+            if not np.all(np.isfinite(X_DC.GetAsMatrix4())):
+                raise ConfigError("initial_pose_D must be finite")
         if self.goal_distance_estimate_m is not None and not (
             math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
         ):

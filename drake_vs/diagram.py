@@ -7,7 +7,12 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
+from pydrake.systems.primitives import (
+    DiscreteTimeDelay,
+    LogVectorOutput,
+    VectorLogSink,
+    ZeroOrderHold,
+)
 
 from drake_vs.config import Scenario
 from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
@@ -35,6 +40,19 @@ class ServoLoop:
     X_WC_initial: RigidTransform
     X_WD: RigidTransform
     s_star: np.ndarray  # (2N,) px, the goal image
+    # The ZeroOrderHolds and DiscreteTimeDelays between the camera and its readers.
+    sensor_stages: list[LeafSystem] = dc.field(default_factory=list)
+
+    def prime_sensor(self, root_context) -> None:
+        """Fill the frame holds and delay lines with the image at the initial time, as if
+        the camera had been still before it (their default state is zeros)."""
+        projection_context = self.projection.GetMyContextFromRoot(root_context)
+        for stage in self.sensor_stages:
+            name = "image_points" if stage.get_name().startswith("image_points") else "depths"
+            value = self.projection.GetOutputPort(name).Eval(projection_context)
+            context = stage.GetMyMutableContextFromRoot(root_context)
+            state = context.get_mutable_discrete_state_vector()
+            state.SetFromVector(np.tile(value, state.size() // len(value)))
 
 
 def goal_image(scenario: Scenario, X_WD: RigidTransform) -> np.ndarray:
@@ -51,9 +69,10 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
     if name == "true":
         return TruePoseEstimator(X_WO=X_WO), "X_WC"
     if name == "fiore":
-        return FiorePoseEstimator(camera=scenario.camera, target=scenario.target), "image_points"
+        return FiorePoseEstimator(camera=scenario.assumed_camera(),
+                                  target=scenario.target), "image_points"
     return HomographyEstimator(
-        camera=scenario.camera,
+        camera=scenario.assumed_camera(),
         desired_image_points=s_star,
         plane_point_indices=scenario.target.plane_points().tolist(),
     ), "image_points"
@@ -68,7 +87,10 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         scenario: a validated Scenario (see ``Scenario.validate``).
     """
     X_WD = X_WO @ scenario.goal_pose()
-    X_WC_initial = initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)
+    if scenario.initial_pose_D is not None:
+        X_WC_initial = X_WD @ scenario.initial_pose_D.GetDeterministicValue()
+    else:
+        X_WC_initial = initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)
     s_star = goal_image(scenario, X_WD)
 
     builder = DiagramBuilder()
@@ -82,12 +104,32 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
                          frame_period_s=sensor.frame_period_s,
                          noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed),
     )
+    count = len(scenario.target.points_O)
     controller = builder.AddNamedSystem(
         "controller", METHODS[scenario.method].make_controller(scenario))
     X_WC = kinematics.GetOutputPort("X_WC")
-    image_points = projection.GetOutputPort("image_points")
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
-    sources = {"image_points": image_points, "depths": projection.GetOutputPort("depths")}
+    # What the estimators and laws see: the camera's image and depths, sampled once per frame
+    # and delayed by whole frames when the scenario's sensor says so.
+    sensor_stages: list[LeafSystem] = []
+    sources = {}
+    for name, size in (("image_points", 2 * count), ("depths", count)):
+        port = projection.GetOutputPort(name)
+        if sensor.frame_period_s is not None:
+            hold = builder.AddNamedSystem(f"{name}_frames",
+                                          ZeroOrderHold(sensor.frame_period_s, size))
+            builder.Connect(port, hold.get_input_port())
+            port = hold.get_output_port()
+            sensor_stages.append(hold)
+            if sensor.latency_frames > 0:
+                delay = builder.AddNamedSystem(
+                    f"{name}_latency",
+                    DiscreteTimeDelay(sensor.frame_period_s, sensor.latency_frames, size))
+                builder.Connect(port, delay.get_input_port())
+                port = delay.get_output_port()
+                sensor_stages.append(delay)
+        sources[name] = port
+    image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)
     estimator = None
     if estimator_system is not None:
@@ -114,7 +156,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     # The loop's signals, exported so that the whole loop can sit inside a larger diagram.
     builder.ExportOutput(X_WC, "X_WC")
     builder.ExportOutput(image_points, "image_points")
-    builder.ExportOutput(projection.GetOutputPort("depths"), "depths")
+    builder.ExportOutput(sources["depths"], "depths")
     builder.ExportOutput(controller.GetOutputPort("V_C"), "V_C")
     diagram = builder.Build()
     diagram.set_name(f"servo_loop[{scenario.method}, {scenario.resolved_estimator()}]")
@@ -128,4 +170,5 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         X_WC_initial=X_WC_initial,
         X_WD=X_WD,
         s_star=s_star,
+        sensor_stages=sensor_stages,
     )

@@ -167,17 +167,18 @@ def pseudo_inverse(A: np.ndarray) -> tuple[np.ndarray, int]:
     return (Vt.T * inverse_sigma) @ U.T, int(np.count_nonzero(keep))
 
 
-def full_rank_pseudo_inverse(A: np.ndarray, *, what: str) -> np.ndarray:
-    """A⁺ of an m×n Jacobian that a law needs at full column rank n.
+def solve_least_squares(A: np.ndarray, b: np.ndarray, *, what: str) -> np.ndarray:
+    """x = A⁺ b for an m×n Jacobian that a law needs at full column rank n (by SVD).
 
     Raises:
         DegenerateGeometryError: (``singular``) naming ``what`` when A is not finite or has
             rank below n: the run then ends as ``singular`` instead of integrating NaNs.
     """
-    if not np.all(np.isfinite(A)):
+    if not np.isfinite(A).all():
         raise DegenerateGeometryError(f"{what} is not finite", reason="singular")
-    A_pinv, rank = pseudo_inverse(A)
-    if rank < A.shape[1]:
+    U, sigma, Vt = np.linalg.svd(A, full_matrices=False)
+    if len(sigma) < A.shape[1] or not sigma[-1] > SINGULAR_TOLERANCE * sigma[0]:
+        rank = int(np.count_nonzero(sigma > SINGULAR_TOLERANCE * sigma[0]))
         raise DegenerateGeometryError(f"{what} lost rank ({rank} < {A.shape[1]})",
                                       reason="singular")
-    return A_pinv
+    return Vt.T @ ((U.T @ b) / sigma)

@@ -6,6 +6,7 @@ import dataclasses as dc
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
+import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.control import (
@@ -17,6 +18,8 @@ from drake_vs.control import (
     ShortestPathController,
     TwoAndHalfDController,
 )
+from drake_vs.control.hybrid import plane_distance_from_goal
+from drake_vs.projection import points_in_camera, project
 
 if TYPE_CHECKING:
     from drake_vs.config import Scenario
@@ -42,29 +45,41 @@ def _shortest_path(scenario: Scenario) -> LeafSystem:
     return ShortestPathController(X_OD=scenario.goal_pose(), gain=scenario.gain)
 
 
+def goal_distance_estimate(scenario: Scenario) -> float:
+    """d̂*: the scenario's estimate (or the exact plane distance) times its error scale."""
+    estimate = scenario.goal_distance_estimate_m
+    if estimate is None:
+        estimate = plane_distance_from_goal(scenario.goal_pose(), scenario.target)
+    return estimate * scenario.goal_distance_scale
+
+
+def goal_image_px(scenario: Scenario) -> np.ndarray:
+    """s*: the goal image in pixels as the true camera takes it (SPEC §3)."""
+    X_DO = scenario.goal_pose().inverse()
+    return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
+
+
 def _hybrid(scenario: Scenario) -> LeafSystem:
     return HybridController(X_OD=scenario.goal_pose(), gain=scenario.gain,
                             target=scenario.target,
-                            goal_distance_estimate_m=scenario.goal_distance_estimate_m)
+                            goal_distance_estimate_m=goal_distance_estimate(scenario))
 
 
-def _image_based(controller: type) -> Callable[[Scenario], LeafSystem]:
+def _image_based(controller: type, **options) -> Callable[[Scenario], LeafSystem]:
+    # The law normalises pixels with the assumed intrinsics, and its goal image is the one
+    # the true camera took at the goal (teaching by showing).
     def make(scenario: Scenario) -> LeafSystem:
         return controller(X_OD=scenario.goal_pose(), gain=scenario.gain,
-                          camera=scenario.camera, target=scenario.target)
+                          camera=scenario.assumed_camera(), target=scenario.target,
+                          desired_image_points_px=goal_image_px(scenario),
+                          **{name: getattr(scenario, field) for name, field in options.items()})
     return make
-
-
-def _ibvs(scenario: Scenario) -> LeafSystem:
-    return IbvsController(X_OD=scenario.goal_pose(), gain=scenario.gain,
-                          camera=scenario.camera, target=scenario.target,
-                          depth_mode=scenario.ibvs_depth)
 
 
 def _two_and_half_d(scenario: Scenario) -> LeafSystem:
     return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.gain,
                                  target=scenario.target,
-                                 goal_distance_estimate_m=scenario.goal_distance_estimate_m)
+                                 goal_distance_estimate_m=goal_distance_estimate(scenario))
 
 
 METHODS: dict[str, MethodSpec] = {
@@ -77,7 +92,8 @@ METHODS: dict[str, MethodSpec] = {
     "deguchi": MethodSpec("Deguchi (1998): shortest-path translation, image-Jacobian "
                           "rotation (SPEC §3 law 4)", _image_based(DeguchiController),
                           ("fiore", "true")),
-    "ibvs": MethodSpec("image-based visual servoing (SPEC §3 law 5)", _ibvs, ()),
+    "ibvs": MethodSpec("image-based visual servoing (SPEC §3 law 5)",
+                       _image_based(IbvsController, depth_mode="ibvs_depth"), ()),
     "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (SPEC §3 law 6)",
                        _two_and_half_d, ("homography",)),
     "partitioned": MethodSpec("partitioned IBVS, Corke and Hutchinson 2001 (SPEC §3 law 7)",

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.geometry import normalised_image_points, transform_points
@@ -28,9 +28,12 @@ def project(camera: PinholeCamera, p_CP: np.ndarray) -> np.ndarray:
     Points at or behind the camera (Z <= 0) have no image; their rows are NaN, and callers
     treat them as the ``point_behind_camera`` termination.
     """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        uv = camera.pixels(normalised_image_points(p_CP))
-    uv[p_CP[:, 2] <= 0.0] = np.nan
+    Z = p_CP[:, 2]
+    if Z.min() > 0.0:
+        return camera.pixels(normalised_image_points(p_CP))
+    uv = np.full((len(p_CP), 2), np.nan)
+    front = Z > 0.0
+    uv[front] = camera.pixels(normalised_image_points(p_CP[front]))
     return uv
 
 
@@ -66,29 +69,30 @@ class _FrameNoise:
 
 
 class CameraProjection(LeafSystem):
-    """Projects the target into a pinhole camera (SPEC §1–2), ideal or sampled and noisy.
+    """Projects the target into a pinhole camera (SPEC §1–2), with optional pixel noise.
 
     Ports:
         input  ``X_WC``: abstract RigidTransform, the camera pose in W.
         output ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N]; NaN for a point
-            at or behind the camera. With a frame period, the image taken at the last frame
-            (sample and hold), plus the frame's noise.
-        output ``depths``: vector N, the points' true depths Z in C, metres (continuous).
+            at or behind the camera; plus, with noise, the noise of the current frame.
+        output ``depths``: vector N, the points' true depths Z in C, metres.
 
     The projection is unbounded: a feature outside the finite image keeps its (off-image)
     pixel coordinates. Whether leaving the image ends a run is ``camera.image_plane``, read by
     the simulation (SPEC §2), so the integrator never sees features vanish mid-step.
 
+    Noise is a function of the frame index k = ⌊t / T⌋ and the seed: constant within a
+    frame and the same on every run. The servo loop samples this output with a
+    ZeroOrderHold of period T, so noise is drawn once per frame, never per derivative
+    evaluation of the variable-step integrator.
+
     Args:
-        camera: the intrinsics.
+        camera: the (true) intrinsics.
         target: the points, in O.
         X_WO: the target's pose in W (SPEC §2: the identity).
-        frame_period_s: None for a continuous ideal camera; otherwise the image is taken at
-            t = 0, T, 2T, … and held, so that noise is drawn once per frame, never per
-            derivative evaluation of the variable-step integrator.
-        noise_std_px: standard deviation of Gaussian noise on each pixel coordinate; needs a
-            frame period when non-zero.
-        noise_seed: the seed; the same seed gives the same noise on every run.
+        noise_std_px: standard deviation of Gaussian noise on each pixel coordinate.
+        frame_period_s: T, needed when there is noise.
+        noise_seed: the seed.
     """
 
     def __init__(
@@ -97,8 +101,8 @@ class CameraProjection(LeafSystem):
         camera: PinholeCamera,
         target: Target,
         X_WO: RigidTransform | None = None,
-        frame_period_s: float | None = None,
         noise_std_px: float = 0.0,
+        frame_period_s: float | None = None,
         noise_seed: int = 0,
     ) -> None:
         super().__init__()
@@ -115,35 +119,35 @@ class CameraProjection(LeafSystem):
         if noise_std_px > 0.0 and frame_period_s is None:
             raise ValueError("pixel noise needs a frame period (frame_period_s): noise drawn "
                              "at every derivative evaluation would stall the integrator")
+        self._period = frame_period_s
+        self._last_key: bytes | None = None
+        self._last_p_CP = np.zeros((0, 3))
+        self._noise = _FrameNoise(noise_std_px, noise_seed, 2 * n) if noise_std_px else None
         self._X_WC = self.DeclareAbstractInputPort(
             "X_WC", AbstractValue.Make(RigidTransform())
         )
-        if frame_period_s is None:
-            self.DeclareVectorOutputPort("image_points", 2 * n, self._calc_image_points)
-        else:
-            self._period = frame_period_s
-            self._noise = _FrameNoise(noise_std_px, noise_seed, 2 * n)
-            self._frame = self.DeclareDiscreteState(BasicVector(np.zeros(2 * n)))
-            self.DeclareInitializationDiscreteUpdateEvent(self._take_frame)
-            self.DeclarePeriodicDiscreteUpdateEvent(frame_period_s, 0.0, self._take_frame)
-            self.DeclareStateOutputPort("image_points", self._frame)
+        self.DeclareVectorOutputPort("image_points", 2 * n, self._calc_image_points)
         self.DeclareVectorOutputPort("depths", n, self._calc_depths)
 
     def _p_CP(self, context) -> np.ndarray:
-        X_CO = self._X_WC.Eval(context).InvertAndCompose(self._X_WO)
-        return points_in_camera(X_CO, self._p_OP)
+        # Both outputs need p_CP: it is kept for the last camera pose seen, a pure function
+        # of the input, so that evaluating both costs one transform.
+        X_WC = self._X_WC.Eval(context)
+        key = X_WC.GetAsMatrix34().tobytes()
+        if key != self._last_key:
+            self._last_key = key
+            self._last_p_CP = points_in_camera(X_WC.InvertAndCompose(self._X_WO), self._p_OP)
+        return self._last_p_CP
 
-    def _ideal_image(self, context) -> np.ndarray:
-        return project(self._camera, self._p_CP(context)).ravel()
+    def frame_index(self, t: float) -> int:
+        """k = ⌊t / T⌋, robust to the rounding of sample times k T."""
+        return math.floor(t / self._period + 1e-9)
 
     def _calc_image_points(self, context, output) -> None:
-        output.SetFromVector(self._ideal_image(context))
-
-    def _take_frame(self, context, discrete_state) -> None:
-        frame = round(context.get_time() / self._period)
-        discrete_state.get_mutable_vector(self._frame).SetFromVector(
-            self._ideal_image(context) + self._noise(frame)
-        )
+        uv = project(self._camera, self._p_CP(context)).ravel()
+        if self._noise is not None:
+            uv = uv + self._noise(self.frame_index(context.get_time()))
+        output.SetFromVector(uv)
 
     def _calc_depths(self, context, output) -> None:
         output.SetFromVector(self._p_CP(context)[:, 2])

@@ -127,7 +127,8 @@ class _Termination:
         return EventStatus.ReachedTermination(self._diagram, self.message)
 
 
-def _advance(simulator: Simulator, termination: _Termination, horizon_s: float) -> None:
+def _advance(simulator: Simulator, loop: ServoLoop, termination: _Termination,
+             horizon_s: float) -> None:
     """Initialize and advance to the horizon, turning every way a run can end into a reason.
 
     The monitor checks each step's end; the initial state is checked before the first step
@@ -136,6 +137,7 @@ def _advance(simulator: Simulator, termination: _Termination, horizon_s: float) 
     status = termination(simulator.get_context())
     if status.severity() == EventStatus.Severity.kReachedTermination:
         return
+    loop.prime_sensor(simulator.get_mutable_context())
     try:
         simulator.Initialize()
         simulator.get_mutable_integrator().StartDenseIntegration()
@@ -182,7 +184,7 @@ def run(*, scenario: Scenario) -> RunResult:
     termination = _Termination(loop, scenario)
     simulator.set_monitor(termination)
     integrator = simulator.get_mutable_integrator()
-    _advance(simulator, termination, scenario.horizon_s)
+    _advance(simulator, loop, termination, scenario.horizon_s)
     dense = integrator.get_dense_output()
     wall_time_s = time.perf_counter() - wall_start
 

@@ -164,16 +164,30 @@ EXTRA_COLUMNS = [
 TABLE_COLUMNS = CONFIG_COLUMNS + METRIC_COLUMNS + EXTRA_COLUMNS
 
 
-def _run_one(scenario_yaml: str, with_trajectory: bool) -> tuple[dict, dict | None]:
-    """Worker: run one Scenario given as YAML; its summary, and its trajectories if asked."""
+def summarise_run(scenario: Scenario) -> dict:
+    """Run one Scenario; its summary record (what the cache keeps)."""
+    return _summary(_simulate(scenario), scenario)
+
+
+def _simulate(scenario: Scenario):
     from drake_vs.simulate import run
 
-    scenario = yaml_load_typed(schema=Scenario, data=scenario_yaml, defaults=Scenario())
-    result = run(scenario=scenario)
+    return run(scenario=scenario)
+
+
+def _summary(result, scenario: Scenario) -> dict:
     summary = result.summary()
     summary["initial_feature_excursion_px"] = float(np.nanmax(np.linalg.norm(
         result.image_points[0].reshape(-1, 2) - np.asarray(scenario.camera.principal_point_px),
         axis=1)))
+    return summary
+
+
+def run_one(scenario_yaml: str, with_trajectory: bool) -> tuple[dict, dict | None]:
+    """Worker: run one Scenario given as YAML; its summary, and its trajectories if asked."""
+    scenario = yaml_load_typed(schema=Scenario, data=scenario_yaml, defaults=Scenario())
+    result = _simulate(scenario)
+    summary = _summary(result, scenario)
     trajectory = None
     if with_trajectory:
         trajectory = {"t": result.t, "image_points": result.image_points,
@@ -218,7 +232,7 @@ class StudyResults:
     wall_time_s: float
 
 
-def _record_path(cache: Path, key: str) -> Path:
+def record_path(cache: Path, key: str) -> Path:
     return cache / f"{key}.json"
 
 
@@ -254,7 +268,7 @@ def execute(study: Study, *, results_dir: Path, label: str = "runs") -> StudyRes
         jobs[run_key(scenario, fingerprint)] = (scenario, True)
     missing = {
         key: job for key, job in jobs.items()
-        if not _record_path(cache, key).exists()
+        if not record_path(cache, key).exists()
         or (job[1] and not _trajectory_path(cache, key).exists())
     }
     progress = Progress(len(jobs), len(jobs) - len(missing), label)
@@ -264,7 +278,7 @@ def execute(study: Study, *, results_dir: Path, label: str = "runs") -> StudyRes
     rows = []
     for scenario in study.scenarios():
         key = run_key(scenario, fingerprint)
-        record = json.loads(_record_path(cache, key).read_text(encoding="utf-8"))
+        record = json.loads(record_path(cache, key).read_text(encoding="utf-8"))
         rows.append({column: record.get(column) for column in TABLE_COLUMNS} | {"key": key})
     trajectories = {}
     for scenario in study.trajectory_scenarios():
@@ -273,10 +287,10 @@ def execute(study: Study, *, results_dir: Path, label: str = "runs") -> StudyRes
     return StudyResults(rows, trajectories, len(missing), time.perf_counter() - start)
 
 
-def _store(cache: Path, key: str, summary: dict, trajectory: dict | None) -> None:
+def store(cache: Path, key: str, summary: dict, trajectory: dict | None) -> None:
     if trajectory is not None:  # the trajectory first: a record means the run is complete
         _write_trajectory(_trajectory_path(cache, key), trajectory)
-    write_text_atomically(_record_path(cache, key), json.dumps(summary, allow_nan=False))
+    write_text_atomically(record_path(cache, key), json.dumps(summary, allow_nan=False))
 
 
 def _run_in_pool(jobs: dict[str, tuple[Scenario, bool]], workers: int, cache: Path,
@@ -285,17 +299,17 @@ def _run_in_pool(jobs: dict[str, tuple[Scenario, bool]], workers: int, cache: Pa
              for key, (scenario, trajectory) in jobs.items()]
     if workers == 1:
         for key, text, trajectory in items:
-            _store(cache, key, *_run_one(text, trajectory))
+            store(cache, key, *run_one(text, trajectory))
             progress.advance()
         return
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        pending = {pool.submit(_run_one, text, trajectory): key
+        pending = {pool.submit(run_one, text, trajectory): key
                    for key, text, trajectory in items}
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for future in done:
                 key = pending.pop(future)
-                _store(cache, key, *future.result())
+                store(cache, key, *future.result())
                 progress.advance()
 
 

@@ -10,7 +10,7 @@ from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
-from drake_vs.geometry import full_rank_pseudo_inverse, stacked_interaction_matrix
+from drake_vs.geometry import solve_least_squares, stacked_interaction_matrix
 
 
 def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
@@ -29,7 +29,7 @@ def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: n
     L = stacked_interaction_matrix(xy, Z)
     v = gain * np.asarray(p_CD, dtype=float)
     target_rate = -gain * (xy - xy_star).ravel() - L[:, :3] @ v
-    w = full_rank_pseudo_inverse(L[:, 3:], what="Deguchi's rotation Jacobian L_ω") @ target_rate
+    w = solve_least_squares(L[:, 3:], target_rate, what="Deguchi's rotation Jacobian L_ω")
     return np.concatenate([v, w])
 
 
@@ -46,8 +46,10 @@ class DeguchiController(ImageBasedController):
     """
 
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
-                 camera: PinholeCamera | None = None, target: Target | None = None) -> None:
-        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+                 camera: PinholeCamera | None = None, target: Target | None = None,
+                 desired_image_points_px: np.ndarray | None = None) -> None:
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target,
+                         desired_image_points_px=desired_image_points_px)
         self._X_CO = self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
 
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:

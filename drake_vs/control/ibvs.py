@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
-from drake_vs.geometry import full_rank_pseudo_inverse, stacked_interaction_matrix
+from drake_vs.geometry import solve_least_squares, stacked_interaction_matrix
 
 DEPTH_MODES = ("current", "desired", "mean")
 
@@ -42,8 +42,8 @@ def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np
         DegenerateGeometryError: (``singular``) when L̂ loses rank (e.g. collinear points).
     """
     L = ibvs_interaction_matrix(xy, Z, xy_star, Z_star, depth_mode)
-    return -gain * full_rank_pseudo_inverse(L, what="the IBVS interaction matrix") @ (
-        (xy - xy_star).ravel())
+    return -gain * solve_least_squares(L, (xy - xy_star).ravel(),
+                                       what="the IBVS interaction matrix")
 
 
 class IbvsController(ImageBasedController):
@@ -58,11 +58,13 @@ class IbvsController(ImageBasedController):
 
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
                  camera: PinholeCamera | None = None, target: Target | None = None,
+                 desired_image_points_px: np.ndarray | None = None,
                  depth_mode: str = "current") -> None:
         if depth_mode not in DEPTH_MODES:
             raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
                              + ", ".join(DEPTH_MODES))
-        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target,
+                         desired_image_points_px=desired_image_points_px)
         self.depth_mode = depth_mode
 
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:

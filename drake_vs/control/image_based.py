@@ -34,18 +34,24 @@ class ImageBasedController(LeafSystem):
     Args:
         X_OD: the goal pose of the camera in the target frame (gives the desired image).
         gain: λ in 1/s.
-        camera: the intrinsics that normalise the pixels.
+        camera: the intrinsics that normalise the pixels (the assumed ones).
         target: the target points, in O.
+        desired_image_points_px: the goal image in pixels (2N,), as the camera took it; by
+            default the exact projection at X_OD.
     """
 
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
-                 camera: PinholeCamera | None = None, target: Target | None = None) -> None:
+                 camera: PinholeCamera | None = None, target: Target | None = None,
+                 desired_image_points_px: np.ndarray | None = None) -> None:
         super().__init__()
         self._camera = camera if camera is not None else PinholeCamera()
         target = target if target is not None else Target()
         self.gain = check_gain(gain)
         self.X_OD = X_OD
         self.xy_star, self.Z_star = desired_view(X_OD, target)
+        if desired_image_points_px is not None:  # the goal image as taken, then normalised
+            self.xy_star = self._camera.normalised(
+                np.asarray(desired_image_points_px, dtype=float).reshape(-1, 2))
         self.count = len(self.Z_star)
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self.count)
         self._depths = self.DeclareVectorInputPort("depths", self.count)

@@ -21,7 +21,7 @@ from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
 from drake_vs.geometry import (
     DegenerateGeometryError,
-    full_rank_pseudo_inverse,
+    solve_least_squares,
     stacked_interaction_matrix,
 )
 
@@ -73,8 +73,8 @@ def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gai
     v_z = gain * float(np.mean(Z)) * 0.5 * math.log(area_star / area)  # ln(σ*/σ)
     L = stacked_interaction_matrix(xy, Z)
     rate = -gain * (xy - xy_star).ravel() - L[:, Z_COLUMNS] @ np.array([v_z, w_z])
-    v_x, v_y, w_x, w_y = (full_rank_pseudo_inverse(
-        L[:, XY_COLUMNS], what="the partitioned law's four-axis Jacobian") @ rate).tolist()
+    v_x, v_y, w_x, w_y = solve_least_squares(
+        L[:, XY_COLUMNS], rate, what="the partitioned law's four-axis Jacobian").tolist()
     return np.array([v_x, v_y, v_z, w_x, w_y, w_z])
 
 
@@ -90,9 +90,11 @@ class PartitionedController(ImageBasedController):
     """
 
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
-                 camera: PinholeCamera | None = None, target: Target | None = None) -> None:
+                 camera: PinholeCamera | None = None, target: Target | None = None,
+                 desired_image_points_px: np.ndarray | None = None) -> None:
         target = target if target is not None else Target()
-        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target)
+        super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target,
+                         desired_image_points_px=desired_image_points_px)
         self.polygon = np.asarray(target.plane_point_indices, dtype=int)
         if len(self.polygon) < 3 or np.any(self.polygon >= self.count) or not abs(
             polygon_area(self.xy_star[self.polygon])

@@ -12,6 +12,7 @@ candidates; the points-in-front test keeps two, a reference normal chooses one.
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -92,7 +93,7 @@ class NormalisedDLT:
         rows[0::2, 6:9] = b[:, 1:2] * self._homogeneous
         rows[1::2, 6:9] = -b[:, 0:1] * self._homogeneous
         _, singular_values, Vt = np.linalg.svd(rows)
-        if singular_values[7] < RANK_TOLERANCE * singular_values[0]:
+        if not singular_values[7] > RANK_TOLERANCE * singular_values[0]:
             raise DegenerateGeometryError(
                 "homography: not determined (collinear image points)", reason="singular"
             )
@@ -186,18 +187,19 @@ def decompose_homography(
         _, sigma, Vt = np.linalg.svd(H)
     else:
         sigma, Vt = singular_values_and_Vt
-    if sigma[0] - sigma[2] < PURE_ROTATION_TOLERANCE:
+    sigma_1, _, sigma_3 = sigma.tolist()
+    if sigma_1 - sigma_3 < PURE_ROTATION_TOLERANCE:
         n = np.array([0.0, 0.0, 1.0]) if normal_if_rotation is None else normal_if_rotation
         return [HomographyDecomposition(_closest_rotation(H), np.zeros(3), n)]
     if _det3(Vt) < 0.0:
         Vt = -Vt  # V ∈ SO(3), so that the frames built below are rotations
     v1, v2, v3 = Vt
-    s1, s3 = sigma[0] ** 2, sigma[2] ** 2
-    a, b = np.sqrt(max(1.0 - s3, 0.0)), np.sqrt(max(s1 - 1.0, 0.0))
-    norm = np.sqrt(s1 - s3)
+    s1, s3 = sigma_1 * sigma_1, sigma_3 * sigma_3
+    norm = math.sqrt(s1 - s3)
+    a, b = math.sqrt(max(1.0 - s3, 0.0)) / norm, math.sqrt(max(s1 - 1.0, 0.0)) / norm
     candidates = []
     Hv2 = H @ v2
-    for u in ((a * v1 + b * v3) / norm, (a * v1 - b * v3) / norm):
+    for u in (a * v1 + b * v3, a * v1 - b * v3):
         # R maps the orthonormal frame (v2, u, v2 × u) onto (Hv2, Hu, Hv2 × Hu).
         Hu = H @ u
         n = _cross(v2, u)

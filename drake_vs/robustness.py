@@ -1,0 +1,115 @@
+"""Robustness studies: every law from the benchmark's starting poses, under each of a list of
+camera conditions — pixel noise, frame rates, latency, calibration errors, a wrong d̂*
+(issue 6). A condition is YAML text of Scenario fields layered on the study's set-up."""
+
+import dataclasses as dc
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump_typed
+
+from drake_vs.api import scenario_with
+from drake_vs.campaign import DaskConfig, RunSpec, run_campaign
+from drake_vs.config import ConfigError, Scenario, load_scenario
+from drake_vs.methods import METHODS
+from drake_vs.study import TaskSweep
+
+
+@dc.dataclass
+class Condition:
+    """A named camera condition: YAML text of Scenario fields (empty: the ideal camera)."""
+
+    label: str = "ideal"
+    overrides: str = ""
+
+
+def _default_conditions() -> list[Condition]:
+    frames = "sensor: {{frame_period_s: {period}, noise_std_px: {noise}, latency_frames: {lag}}}"
+    conditions = [Condition("ideal", "")]
+    conditions += [Condition(f"noise {noise} px @ 30 Hz",
+                             frames.format(period=1 / 30, noise=noise, lag=0))
+                   for noise in (0.25, 0.5, 1.0, 2.0)]
+    conditions += [Condition(f"{rate} Hz", frames.format(period=1 / rate, noise=0.0, lag=0))
+                   for rate in (60, 30, 15)]
+    conditions += [Condition(f"latency {lag} frame{'s' if lag > 1 else ''} @ 30 Hz",
+                             frames.format(period=1 / 30, noise=0.0, lag=lag))
+                   for lag in (1, 2)]
+    conditions += [Condition(f"focal {scale:+.0%}",
+                             f"calibration: {{focal_scale: {1 + scale}}}")
+                   for scale in (-0.1, -0.05, 0.05, 0.1)]
+    conditions += [Condition(f"principal point +{offset} px",
+                             f"calibration: {{principal_point_offset_px: [{offset}, {offset}]}}")
+                   for offset in (10, 20)]
+    conditions += [Condition(f"d* estimate ×{scale}", f"goal_distance_scale: {scale}")
+                   for scale in (0.5, 2.0)]
+    return conditions
+
+
+def _default_starts() -> list[TaskSweep]:
+    return [TaskSweep("optical-axis-rotation", [90.0, 150.0]),
+            TaskSweep("optical-axis-translation", [-0.8, 0.6]),
+            TaskSweep("y-axis-rotation", [20.0, 40.0]),
+            TaskSweep("feature-plane-rotation", [30.0, 60.0]),
+            TaskSweep("general-motion", [30.0, 60.0])]
+
+
+@dc.dataclass
+class RobustnessStudy:
+    """Every law × every start × every condition."""
+
+    methods: list[str] = dc.field(default_factory=lambda: list(METHODS))
+    scenario: Scenario = dc.field(default_factory=Scenario)
+    starts: list[TaskSweep] = dc.field(default_factory=_default_starts)
+    conditions: list[Condition] = dc.field(default_factory=_default_conditions)
+
+    def runs(self) -> list[tuple[Condition, RunSpec]]:
+        """(condition, RunSpec) of every run, validated.
+
+        Raises:
+            ConfigError: naming the first invalid law, start or condition.
+        """
+        if not self.methods or not self.starts or not self.conditions:
+            raise ConfigError("a robustness study needs methods, starts and conditions")
+        for name in self.methods:
+            if name not in METHODS:
+                raise ConfigError(f"unknown method {name!r}; choose one of: "
+                                  + ", ".join(METHODS))
+        runs = []
+        for condition in self.conditions:
+            try:
+                base = load_scenario(data=condition.overrides or "{}", defaults=self.scenario)
+            except ConfigError as error:
+                raise ConfigError(f"condition {condition.label!r}: {error}") from None
+            text = yaml_dump_typed(base)
+            for sweep in self.starts:
+                for amount in sweep.resolved_amounts():
+                    for method in self.methods:
+                        scenario = scenario_with(base, method=method, task=sweep.task,
+                                                 amount=amount)
+                        try:
+                            scenario.validate()
+                        except ConfigError as error:
+                            raise ConfigError(f"condition {condition.label!r}: {error}"
+                                              ) from None
+                        runs.append((condition, RunSpec.make(
+                            text, method=method, task=sweep.task, amount=amount)))
+        return runs
+
+
+def run_robustness_study(study: RobustnessStudy, *, results_dir: Path, dask: DaskConfig,
+                         client=None) -> list[dict]:
+    """Run the study (cached, resumable); one row per (condition, start, law)."""
+    from drake_vs.study import TABLE_COLUMNS, code_fingerprint
+
+    dask.validate()
+    runs = study.runs()
+    records = run_campaign([spec for _, spec in runs], results_dir=results_dir, config=dask,
+                           label="robustness", client=client)
+    fingerprint = code_fingerprint()
+    rows = []
+    for condition, spec in runs:
+        key = spec.key(fingerprint)
+        row = {"condition": condition.label}
+        row |= {column: records[key].get(column) for column in TABLE_COLUMNS if column != "key"}
+        row["key"] = key
+        rows.append(row)
+    return rows

@@ -1,0 +1,258 @@
+"""``drake-vs study``: convergence-domain and robustness studies on Dask, with their tables,
+figures and reports (issue 6)."""
+
+import csv
+import dataclasses as dc
+import io
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+from pydrake.common.yaml import yaml_load_typed
+
+from drake_vs.campaign import DaskConfig
+from drake_vs.config import ConfigError
+from drake_vs.domain import (
+    OUTCOMES,
+    POSE_COLUMNS,
+    DomainStudy,
+    run_domain_study,
+    success_map,
+    summarise,
+)
+from drake_vs.figures import NAMES, STYLES
+from drake_vs.files import write_bytes_atomically, write_text_atomically
+from drake_vs.robustness import RobustnessStudy, run_robustness_study
+from drake_vs.study import TABLE_COLUMNS, format_cell
+
+
+@dc.dataclass
+class StudyFile:
+    """What ``drake-vs study --config FILE`` reads: one or both studies, and where to run."""
+
+    domain: DomainStudy | None = None
+    robustness: RobustnessStudy | None = None
+    dask: DaskConfig = dc.field(default_factory=DaskConfig)
+
+
+def load_study_file(*, filename: Path | None = None, data: list[str] | None = None
+                    ) -> StudyFile:
+    """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
+
+    Raises:
+        ConfigError: for a missing file, an unknown field, a wrong type, or no study.
+    """
+    study = StudyFile()
+    try:
+        if filename is not None:
+            if not Path(filename).is_file():
+                raise ConfigError(f"no such study file: {filename}")
+            study = yaml_load_typed(schema=StudyFile, filename=str(filename), defaults=study)
+        for text in data or []:
+            study = yaml_load_typed(schema=StudyFile, data=text, defaults=study)
+    except ConfigError:
+        raise
+    except Exception as error:
+        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
+        raise ConfigError(f"study configuration: {first_line}") from None
+    if study.domain is None and study.robustness is None:
+        raise ConfigError("the study names no study: give domain: and/or robustness:")
+    return study
+
+
+def _csv(rows: list[dict], columns: list[str]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    for row in rows:
+        writer.writerow([format_cell(row.get(column)) for column in columns])
+    return buffer.getvalue()
+
+
+def _save(figure, stem: Path) -> list[Path]:
+    paths = []
+    for suffix in (".png", ".svg"):
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight")
+        write_bytes_atomically(stem.with_suffix(suffix), buffer.getvalue())
+        paths.append(stem.with_suffix(suffix))
+    plt.close(figure)
+    return paths
+
+
+def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[Path]:
+    """Success rates with 95 % intervals and failure reasons; distributions of time to
+    convergence and path length ratio; success maps over rotation angle × distance."""
+    summaries = summarise(rows, study.methods)
+    names = [NAMES.get(s.method, s.method) for s in summaries]
+    paths = []
+    figure, (rates, reasons) = plt.subplots(1, 2, figsize=(11, 3.8), layout="constrained")
+    x = np.arange(len(summaries))
+    values = np.array([s.rate for s in summaries])
+    low = np.clip(values - np.array([s.interval[0] for s in summaries]), 0.0, None)
+    high = np.clip(np.array([s.interval[1] for s in summaries]) - values, 0.0, None)
+    rates.bar(x, values, yerr=[low, high], capsize=4,
+              color=[STYLES.get(s.method, ("gray",))[0] for s in summaries])
+    rates.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+    rates.set_ylabel("success rate (95 % interval)")
+    rates.set_ylim(0, 1)
+    bottom = np.zeros(len(summaries))
+    for outcome in OUTCOMES:
+        counts = np.array([s.outcomes[outcome] / max(s.runs, 1) for s in summaries])
+        reasons.bar(x, counts, bottom=bottom, label=outcome.replace("_", " "))
+        bottom += counts
+    reasons.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
+    reasons.set_ylabel("fraction of runs")
+    reasons.legend(fontsize=7)
+    paths += _save(figure, folder / "success_and_outcomes")
+
+    figure, (times, ratios) = plt.subplots(1, 2, figsize=(11, 3.6), layout="constrained")
+    for method in study.methods:
+        converged = [r for r in rows if r["method"] == method and r["termination"] == "converged"]
+        color = STYLES.get(method, ("gray",))[0]
+        t = [r["time_to_convergence_s"] for r in converged if r["time_to_convergence_s"]]
+        ratio = [r["path_length_ratio"] for r in converged if r["path_length_ratio"]]
+        if t:
+            times.hist(t, bins=30, histtype="step", color=color, label=NAMES.get(method))
+        if ratio:
+            ratios.hist(np.minimum(ratio, 5.0), bins=np.linspace(1, 5, 41), histtype="step",
+                        color=color, label=NAMES.get(method))
+    times.set_xlabel("time to convergence (s), converged runs")
+    ratios.set_xlabel("path length ratio (clipped at 5), converged runs")
+    for axis in (times, ratios):
+        axis.set_ylabel("runs")
+    times.legend(fontsize=7)
+    paths += _save(figure, folder / "distributions")
+
+    rotation_edges = np.linspace(0.0, 180.0, study.map_rotation_bins + 1)
+    distances = [r["distance_m"] for r in rows]
+    distance_edges = np.linspace(min(distances), max(distances) + 1e-9,
+                                 study.map_distance_bins + 1)
+    columns = min(4, len(study.methods))
+    lines = math.ceil(len(study.methods) / columns)
+    figure, axes = plt.subplots(lines, columns, figsize=(3.3 * columns, 3.0 * lines),
+                                squeeze=False, layout="constrained")
+    image = None
+    for axis, method in zip(axes.flat, study.methods, strict=False):
+        fraction, _ = success_map(rows, method, rotation_edges, distance_edges)
+        image = axis.pcolormesh(distance_edges, rotation_edges, fraction, vmin=0, vmax=1,
+                                cmap="viridis")
+        axis.set_title(NAMES.get(method, method), fontsize=9)
+        axis.set_xlabel("distance to target (m)")
+        axis.set_ylabel("initial rotation (deg)")
+    for axis in list(axes.flat)[len(study.methods):]:
+        axis.set_visible(False)
+    if image is not None:
+        figure.colorbar(image, ax=axes, label="success rate")
+    paths += _save(figure, folder / "success_maps")
+    return paths
+
+
+def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> str:
+    summaries = summarise(rows, study.methods)
+    sampling = study.sampling
+    lines = [
+        "# Convergence domain", "",
+        f"{sampling.poses} starting poses × {len(study.methods)} laws = {len(rows)} runs, on "
+        "the finite image plane. Poses, relative to the goal: the camera centre uniform in "
+        f"the box {sampling.translation_min_m} … {sampling.translation_max_m} m, aimed at "
+        f"the object origin, rolled by up to ±{sampling.max_roll_deg:g}° and tilted by up to "
+        f"{sampling.max_tilt_deg:g}°; kept only with the whole target in view; seed "
+        f"{sampling.seed} (drake_vs/domain.py)." + (
+            " Pose-based laws on the true pose." if study.oracle_pose else ""), "",
+        "| law | success | 95 % interval | time to convergence s (10/50/90 %) | path length "
+        "ratio (10/50/90 %) | " + " | ".join(o.replace("_", " ") for o in OUTCOMES) + " |",
+        "|---" * (5 + len(OUTCOMES)) + "|",
+    ]
+    for s in summaries:
+        times = " / ".join(f"{v:.2f}" for v in s.time_quantiles)
+        ratios = " / ".join(f"{v:.3f}" for v in s.path_ratio_quantiles)
+        lines.append(
+            f"| {NAMES.get(s.method, s.method)} | {s.rate:.1%} | {s.interval[0]:.1%} – "
+            f"{s.interval[1]:.1%} | {times} | {ratios} | "
+            + " | ".join(str(s.outcomes[o]) for o in OUTCOMES) + " |")
+    lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
+                                       if p.suffix == ".png"] + [""]
+    return "\n".join(lines)
+
+
+def robustness_figures(study: RobustnessStudy, rows: list[dict], folder: Path) -> list[Path]:
+    """Success rate and median time to convergence per condition and law, as heat maps."""
+    labels = [c.label for c in study.conditions]
+    rate = np.full((len(labels), len(study.methods)), np.nan)
+    median = np.full_like(rate, np.nan)
+    for i, label in enumerate(labels):
+        for j, method in enumerate(study.methods):
+            mine = [r for r in rows if r["condition"] == label and r["method"] == method]
+            converged = [r["time_to_convergence_s"] for r in mine
+                         if r["termination"] == "converged"]
+            rate[i, j] = len(converged) / len(mine) if mine else np.nan
+            median[i, j] = np.median(converged) if converged else np.nan
+    figure, axes = plt.subplots(1, 2, figsize=(12, 0.35 * len(labels) + 2.5),
+                                layout="constrained")
+    for axis, values, title in ((axes[0], rate, "success rate"),
+                                (axes[1], median, "median time to convergence (s)")):
+        image = axis.imshow(values, aspect="auto", cmap="viridis")
+        axis.set_xticks(range(len(study.methods)),
+                        [NAMES.get(m, m) for m in study.methods], rotation=30, ha="right",
+                        fontsize=8)
+        axis.set_yticks(range(len(labels)), labels, fontsize=8)
+        axis.set_title(title, fontsize=10)
+        for (i, j), value in np.ndenumerate(values):
+            if np.isfinite(value):
+                axis.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=6,
+                          color="white")
+        figure.colorbar(image, ax=axis)
+    return _save(figure, folder / "robustness")
+
+
+def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Path]) -> str:
+    starts = sum(len(s.resolved_amounts()) for s in study.starts)
+    lines = ["# Robustness", "",
+             f"{len(study.conditions)} camera conditions × {starts} starting poses (the "
+             f"benchmark's tasks) × {len(study.methods)} laws = {len(rows)} runs. Each cell: "
+             "runs converged / runs, median time to convergence (s).", "",
+             "| condition | " + " | ".join(NAMES.get(m, m) for m in study.methods) + " |",
+             "|---" * (len(study.methods) + 1) + "|"]
+    for condition in study.conditions:
+        cells = []
+        for method in study.methods:
+            mine = [r for r in rows if r["condition"] == condition.label
+                    and r["method"] == method]
+            times = [r["time_to_convergence_s"] for r in mine if r["termination"] == "converged"]
+            median = f"{np.median(times):.2f}" if times else "—"
+            cells.append(f"{len(times)}/{len(mine)}, {median}")
+        lines.append(f"| {condition.label} | " + " | ".join(cells) + " |")
+    lines += ["", "Conditions (Scenario fields over the set-up):", ""]
+    lines += [f"- {c.label}: `{c.overrides or '{}'}`" for c in study.conditions]
+    lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
+                                       if p.suffix == ".png"] + [""]
+    return "\n".join(lines)
+
+
+def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
+    """Run the file's studies; write each one's runs.csv, figures and REPORT.md."""
+    written = []
+    if study.domain is not None:
+        folder = Path(out) / "domain"
+        rows = run_domain_study(study.domain, results_dir=folder, dask=study.dask,
+                                client=client)
+        write_text_atomically(folder / "runs.csv", _csv(rows, POSE_COLUMNS + TABLE_COLUMNS))
+        figures = domain_figures(study.domain, rows, folder / "figures")
+        write_text_atomically(folder / "REPORT.md", domain_report(study.domain, rows, figures))
+        written += [folder / "runs.csv", folder / "REPORT.md", *figures]
+    if study.robustness is not None:
+        folder = Path(out) / "robustness"
+        rows = run_robustness_study(study.robustness, results_dir=folder, dask=study.dask,
+                                    client=client)
+        write_text_atomically(folder / "runs.csv", _csv(rows, ["condition", *TABLE_COLUMNS]))
+        figures = robustness_figures(study.robustness, rows, folder / "figures")
+        write_text_atomically(folder / "REPORT.md",
+                              robustness_report(study.robustness, rows, figures))
+        written += [folder / "runs.csv", folder / "REPORT.md", *figures]
+    return written
