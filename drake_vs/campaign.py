@@ -67,6 +67,10 @@ class DaskConfig:
     batch_size: int = 20
     # Seconds to wait for the scheduler (and the local cluster) to answer.
     connect_timeout_s: float = 10.0
+    # Memory of each LocalCluster worker before its nanny restarts it (its batch in flight
+    # runs again). pydrake cannot free LeafSystems written in Python (RobotLocomotion/drake
+    # issues 22515 and 24162), about 0.6 MB per run, so long studies need the restarts.
+    worker_memory_limit: str = "2GiB"
 
     def validate(self) -> None:
         if not (isinstance(self.workers, int) and self.workers >= 0):
@@ -75,6 +79,15 @@ class DaskConfig:
             raise ConfigError(f"dask.batch_size must be >= 1, got {self.batch_size!r}")
         if not self.connect_timeout_s > 0:
             raise ConfigError("dask.connect_timeout_s must be > 0")
+        from dask.utils import parse_bytes
+
+        try:
+            limit = parse_bytes(self.worker_memory_limit)
+        except (ValueError, TypeError):
+            raise ConfigError(f"dask.worker_memory_limit: not a size: "
+                              f"{self.worker_memory_limit!r}") from None
+        if limit < 512 * 2**20:  # a worker with pydrake loaded needs about 250 MB
+            raise ConfigError("dask.worker_memory_limit must be at least 512MiB")
 
 
 def run_batch(batch: list[tuple[str, RunSpec]]) -> list[tuple[str, dict]]:
@@ -90,13 +103,21 @@ def connect(config: DaskConfig):
     Raises:
         ConfigError: when the scheduler does not answer within the timeout.
     """
+    import dask
     from dask.distributed import Client, LocalCluster
 
     timeout = f"{config.connect_timeout_s}s"
     if config.scheduler is None:
-        cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
-                               threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, silence_logs=logging.ERROR)
+        # Restart a worker at the memory limit, never pause or spill it: the memory is
+        # leaked systems, not data that spilling could free.
+        with dask.config.set({"distributed.worker.memory.target": False,
+                              "distributed.worker.memory.spill": False,
+                              "distributed.worker.memory.pause": False,
+                              "distributed.worker.memory.terminate": 0.95}):
+            cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
+                                   threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address=None, silence_logs=logging.ERROR,
+                                   memory_limit=config.worker_memory_limit)
         return Client(cluster, timeout=timeout)
     try:
         return Client(config.scheduler, timeout=timeout)

@@ -116,18 +116,18 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     for name, size in (("image_points", 2 * count), ("depths", count)):
         port = projection.GetOutputPort(name)
         if sensor.frame_period_s is not None:
-            hold = builder.AddNamedSystem(f"{name}_frames",
-                                          ZeroOrderHold(sensor.frame_period_s, size))
-            builder.Connect(port, hold.get_input_port())
-            port = hold.get_output_port()
-            sensor_stages.append(hold)
-            if sensor.latency_frames > 0:
-                delay = builder.AddNamedSystem(
+            # A ZeroOrderHold samples each frame. A DiscreteTimeDelay of L frames both samples
+            # and delays (chained after a hold it would add one frame: both update at kT).
+            if sensor.latency_frames == 0:
+                stage = builder.AddNamedSystem(f"{name}_frames",
+                                               ZeroOrderHold(sensor.frame_period_s, size))
+            else:
+                stage = builder.AddNamedSystem(
                     f"{name}_latency",
                     DiscreteTimeDelay(sensor.frame_period_s, sensor.latency_frames, size))
-                builder.Connect(port, delay.get_input_port())
-                port = delay.get_output_port()
-                sensor_stages.append(delay)
+            builder.Connect(port, stage.get_input_port())
+            port = stage.get_output_port()
+            sensor_stages.append(stage)
         sources[name] = port
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)

@@ -125,7 +125,7 @@ def first_crossing_time(
     Args:
         t, values: the sampled signal (n,) at the integrator's steps.
         threshold: the level.
-        value_at: the signal at any time in [t[0], t[-1]] (from the integrator's dense
+        value_at: the signal at any time in [t[0], t[-1]] (from a dense
             output), used to bisect the bracketing step to ``time_tolerance_s``.
 
     Returns:

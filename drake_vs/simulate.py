@@ -19,6 +19,7 @@ from drake_vs.geometry import (
     rotation_from_quaternion,
     rotations_from_quaternions,
 )
+from drake_vs.kinematics import camera_state_rate
 from drake_vs.projection import points_in_cameras, project, project_many
 
 
@@ -127,6 +128,24 @@ class _Termination:
         return EventStatus.ReachedTermination(self._diagram, self.message)
 
 
+def hermite_state(t: np.ndarray, state: np.ndarray, V_C: np.ndarray, time_s: float
+                  ) -> np.ndarray:
+    """The camera state at ``time_s`` between logged steps: the cubic Hermite interpolant of
+    the step's end states and their rates (from the logged twist), the dense output of the
+    integrator's own step ends. (Drake's dense output cannot be used here: it rejects the
+    sub-epsilon steps that discrete camera frames produce.)"""
+    k = int(np.clip(np.searchsorted(t, time_s), 1, len(t) - 1))
+    t0, t1 = t[k - 1], t[k]
+    h = t1 - t0
+    if h <= 1e-12:
+        return state[k]
+    s = (time_s - t0) / h
+    x0, x1 = state[k - 1], state[k]
+    d0, d1 = camera_state_rate(x0, V_C[k - 1]) * h, camera_state_rate(x1, V_C[k]) * h
+    return ((2 * s**3 - 3 * s**2 + 1) * x0 + (s**3 - 2 * s**2 + s) * d0
+            + (-2 * s**3 + 3 * s**2) * x1 + (s**3 - s**2) * d1)
+
+
 def _advance(simulator: Simulator, loop: ServoLoop, termination: _Termination,
              horizon_s: float) -> None:
     """Initialize and advance to the horizon, turning every way a run can end into a reason.
@@ -140,7 +159,6 @@ def _advance(simulator: Simulator, loop: ServoLoop, termination: _Termination,
     loop.prime_sensor(simulator.get_mutable_context())
     try:
         simulator.Initialize()
-        simulator.get_mutable_integrator().StartDenseIntegration()
         simulator.AdvanceTo(horizon_s)
     except DegenerateGeometryError as error:
         termination.reason, termination.message = error.reason, str(error)
@@ -185,7 +203,6 @@ def run(*, scenario: Scenario) -> RunResult:
     simulator.set_monitor(termination)
     integrator = simulator.get_mutable_integrator()
     _advance(simulator, loop, termination, scenario.horizon_s)
-    dense = integrator.get_dense_output()
     wall_time_s = time.perf_counter() - wall_start
 
     t, logs = _trajectories(loop, simulator.get_context())
@@ -198,7 +215,7 @@ def run(*, scenario: Scenario) -> RunResult:
     image_points = project_many(camera, points_in_cameras(R_WC, p_WC, p_WP))
 
     def mean_error_at(time_s: float) -> float:
-        uv, _ = ideal_image(dense.value(time_s).ravel(), camera, p_WP)
+        uv, _ = ideal_image(hermite_state(t, state, logs["V_C"], time_s), camera, p_WP)
         return float(metrics.mean_pixel_error(uv[None, :], s_star)[0])
 
     p_WD = loop.X_WD.translation()
