@@ -18,7 +18,7 @@ from drake_vs.control import (
     ShortestPathController,
     TwoAndHalfDController,
 )
-from drake_vs.control.hybrid import plane_distance_from_goal
+from drake_vs.control.homography_based import plane_distance_from_goal
 from drake_vs.projection import points_in_camera, project
 
 if TYPE_CHECKING:

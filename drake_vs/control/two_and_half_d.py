@@ -16,13 +16,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import Target
-from drake_vs.control.hybrid import PRINCIPAL_RAY, plane_distance_from_goal
-from drake_vs.control.pose_based import check_gain
+from drake_vs.control.homography_based import PRINCIPAL_RAY, HomographyBasedController
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
 from drake_vs.geometry import DegenerateGeometryError, theta_u
 
@@ -71,18 +68,11 @@ def reference_point_from_homography(
     return float(m[0]), float(m[1]), ratio
 
 
-class TwoAndHalfDController(LeafSystem):
-    """2.5-D visual servoing: ``homography`` → ``V_C``.
-
-    Ports:
-        input  ``homography``: abstract HomographyEstimate, from a HomographyEstimator.
-        output ``V_C``: vector 6, the camera twist [v (m/s); ω (rad/s)] in C.
+class TwoAndHalfDController(HomographyBasedController):
+    """2.5-D visual servoing: ``homography`` → ``V_C`` (ports and arguments as
+    HomographyBasedController, and:)
 
     Args:
-        X_OD: the goal pose; with ``target`` it gives the default d̂* (the true d*).
-        gain: λ in 1/s.
-        target: the target, whose coplanar points define the plane.
-        goal_distance_estimate_m: d̂*, metres; None for the true d*.
         reference_ray_D: the reference point's goal-view ray (x*, y*, 1); default the plane
             point seen at the principal point (the object origin in SPEC §2's set-up).
     """
@@ -90,28 +80,13 @@ class TwoAndHalfDController(LeafSystem):
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,
                  target: Target | None = None, goal_distance_estimate_m: float | None = None,
                  reference_ray_D: np.ndarray = PRINCIPAL_RAY) -> None:
-        super().__init__()
-        self._gain = check_gain(gain)
-        if goal_distance_estimate_m is None:
-            goal_distance_estimate_m = plane_distance_from_goal(X_OD, target or Target())
-        if not (math.isfinite(goal_distance_estimate_m) and goal_distance_estimate_m > 0):
-            raise ValueError("goal_distance_estimate_m must be a finite positive distance, "
-                             f"got {goal_distance_estimate_m}")
+        super().__init__(X_OD=X_OD, gain=gain, target=target,
+                         goal_distance_estimate_m=goal_distance_estimate_m)
         self._ray_D = np.asarray(reference_ray_D, dtype=float)
-        self._goal_distance = float(goal_distance_estimate_m)
-        self._homography = self.DeclareAbstractInputPort(
-            "homography",
-            AbstractValue.Make(HomographyEstimate(np.eye(3), HomographyDecomposition(
-                np.eye(3), np.zeros(3), PRINCIPAL_RAY))),
-        )
-        self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
-                                     prerequisites_of_calc={self._homography.ticket()})
 
-    def _calc_V_C(self, context, output) -> None:
-        estimate = self._homography.Eval(context)
+    def velocity(self, estimate: HomographyEstimate) -> np.ndarray:
         decomposition = estimate.decomposition
         x, y, ratio = reference_point_from_homography(estimate.H, decomposition, self._ray_D)
-        Z_star = self._goal_distance / float(decomposition.n_D @ self._ray_D)
-        output.SetFromVector(two_and_half_d_velocity(
-            x, y, self._ray_D[0], self._ray_D[1], ratio, decomposition.R_CD, Z_star, self._gain
-        ))
+        Z_star = self.goal_distance_estimate_m / float(decomposition.n_D @ self._ray_D)
+        return two_and_half_d_velocity(x, y, self._ray_D[0], self._ray_D[1], ratio,
+                                       decomposition.R_CD, Z_star, self.gain)
