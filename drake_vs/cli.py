@@ -152,23 +152,11 @@ def _command_showcase(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> Study:
-    study = load_study(filename=args.config) if args.config else load_study()
-    for text in args.overrides:
-        study = _layer_study(study, text)
+    study = load_study(filename=args.config, data=args.overrides)
     if args.workers is not None:
         study.workers = args.workers
     study.validate()
     return study
-
-
-def _layer_study(study: Study, text: str) -> Study:
-    from pydrake.common.yaml import yaml_load_typed
-
-    try:
-        return yaml_load_typed(schema=Study, data=text, defaults=study)
-    except Exception as error:
-        raise ConfigError(f"study configuration: {str(error).strip().splitlines()[0]}"
-                          ) from None
 
 
 def _command_reproduce(args: argparse.Namespace) -> int:

@@ -6,6 +6,7 @@ file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_type
 
 import dataclasses as dc
 import math
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -225,6 +226,30 @@ class Scenario:
             raise ConfigError(f"{self.method}: {error}") from None
 
 
+def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
+               texts: Iterable[str] = (), what: str = "configuration"):
+    """``defaults``, then a YAML file, then YAML texts, each through ``yaml_load_typed``.
+
+    Raises:
+        ConfigError: for a missing file, an unknown field, a wrong type or bad YAML (one
+            line, naming ``what``).
+    """
+    result = defaults
+    try:
+        if filename is not None:
+            if not Path(filename).is_file():
+                raise ConfigError(f"no such {what} file: {filename}")
+            result = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
+        for text in texts:
+            result = yaml_load_typed(schema=schema, data=text, defaults=result)
+    except ConfigError:
+        raise
+    except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
+        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
+        raise ConfigError(f"{what}: {first_line}") from None
+    return result
+
+
 def load_scenario(
     *,
     filename: str | Path | None = None,
@@ -236,18 +261,5 @@ def load_scenario(
     Raises:
         ConfigError: for an unreadable file, an unknown field or a value of the wrong type.
     """
-    scenario = defaults if defaults is not None else Scenario()
-    try:
-        if filename is not None:
-            if not Path(filename).is_file():
-                raise ConfigError(f"no such configuration file: {filename}")
-            scenario = yaml_load_typed(schema=Scenario, filename=str(filename),
-                                       defaults=scenario)
-        if data is not None:
-            scenario = yaml_load_typed(schema=Scenario, data=data, defaults=scenario)
-    except ConfigError:
-        raise
-    except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        raise ConfigError(f"configuration: {first_line}") from None
-    return scenario
+    return layer_yaml(Scenario, defaults if defaults is not None else Scenario(),
+                      filename=filename, texts=() if data is None else (data,))

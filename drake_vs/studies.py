@@ -13,10 +13,9 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
-from pydrake.common.yaml import yaml_load_typed
 
 from drake_vs.campaign import DaskConfig
-from drake_vs.config import ConfigError
+from drake_vs.config import ConfigError, layer_yaml
 from drake_vs.domain import (
     OUTCOMES,
     POSE_COLUMNS,
@@ -47,19 +46,8 @@ def load_study_file(*, filename: Path | None = None, data: list[str] | None = No
     Raises:
         ConfigError: for a missing file, an unknown field, a wrong type, or no study.
     """
-    study = StudyFile()
-    try:
-        if filename is not None:
-            if not Path(filename).is_file():
-                raise ConfigError(f"no such study file: {filename}")
-            study = yaml_load_typed(schema=StudyFile, filename=str(filename), defaults=study)
-        for text in data or []:
-            study = yaml_load_typed(schema=StudyFile, data=text, defaults=study)
-    except ConfigError:
-        raise
-    except Exception as error:
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        raise ConfigError(f"study configuration: {first_line}") from None
+    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=data or [],
+                       what="study configuration")
     if study.domain is None and study.robustness is None:
         raise ConfigError("the study names no study: give domain: and/or robustness:")
     return study

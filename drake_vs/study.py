@@ -22,7 +22,7 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_vs.api import scenario_with
-from drake_vs.config import ConfigError, Scenario
+from drake_vs.config import ConfigError, Scenario, layer_yaml
 from drake_vs.files import write_bytes_atomically, write_text_atomically
 from drake_vs.methods import METHODS
 from drake_vs.tasks import TASKS
@@ -105,26 +105,16 @@ class Study:
         ]
 
 
-def load_study(*, filename: str | Path | None = None, data: str | None = None) -> Study:
-    """A Study from defaults, then a YAML file, then YAML text (``yaml_load_typed``).
+def load_study(*, filename: str | Path | None = None,
+               data: str | Iterable[str] | None = None) -> Study:
+    """A Study from defaults, then a YAML file, then YAML text(s) (``yaml_load_typed``).
 
     Raises:
         ConfigError: for a missing file, an unknown field or a wrong type.
     """
-    study = Study()
-    try:
-        if filename is not None:
-            if not Path(filename).is_file():
-                raise ConfigError(f"no such study file: {filename}")
-            study = yaml_load_typed(schema=Study, filename=str(filename), defaults=study)
-        if data is not None:
-            study = yaml_load_typed(schema=Study, data=data, defaults=study)
-    except ConfigError:
-        raise
-    except Exception as error:
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        raise ConfigError(f"study configuration: {first_line}") from None
-    return study
+    texts = [data] if isinstance(data, str) else list(data or [])
+    return layer_yaml(Study, Study(), filename=filename, texts=texts,
+                      what="study configuration")
 
 
 # Modules that only present results: editing them does not invalidate cached runs.
