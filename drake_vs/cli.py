@@ -70,6 +70,20 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--workers", type=int, default=None,
                          help="worker processes (default: the study's, 0 = one per core)")
 
+    plot = commands.add_parser("plot", help="the plots of one run, as PNG and SVG")
+    replay = commands.add_parser("replay", help="a 3-D replay of runs as one HTML file")
+    for sub, method_help in ((plot, "the law"), (replay, "the law(s): repeat, or a comma "
+                                                        "list, to show several side by side")):
+        sub.add_argument("--method", required=True, action="append", help=method_help)
+        sub.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
+        sub.add_argument("--amount", required=True, type=float, help="the task's amount")
+        sub.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
+        sub.add_argument("--set", dest="overrides", action="append", default=[],
+                         metavar="YAML", help="YAML text of Scenario fields")
+    plot.add_argument("--out", type=Path, default=Path("plots"),
+                      help="folder for the figures (default: ./plots)")
+    replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")
+
     study = commands.add_parser(
         "study", help="convergence-domain and robustness studies on Dask")
     study.add_argument("--config", type=Path, help="a YAML file of StudyFile fields "
@@ -91,15 +105,44 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _scenario(args: argparse.Namespace) -> Scenario:
+def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
     scenario = load_scenario(filename=args.config) if args.config else Scenario()
     for text in args.overrides:
         scenario = load_scenario(data=text, defaults=scenario)
-    chosen = {"estimator": args.estimator} if args.estimator is not None else {}
-    scenario = scenario_with(scenario, method=args.method, task=args.task, amount=args.amount,
-                             **chosen)
+    estimator = getattr(args, "estimator", None)
+    chosen = {"estimator": estimator} if estimator is not None else {}
+    scenario = scenario_with(scenario, method=method or args.method, task=args.task,
+                             amount=args.amount, **chosen)
     scenario.validate()
     return scenario
+
+
+def _methods(args: argparse.Namespace) -> list[str]:
+    return [name for entry in args.method for name in entry.split(",") if name]
+
+
+def _command_plot(args: argparse.Namespace) -> int:
+    from drake_vs.plots import write_plots
+
+    methods = _methods(args)
+    if len(methods) != 1:
+        raise ConfigError("plot takes one --method")
+    scenario = _scenario(args, methods[0])
+    args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
+    result = run(scenario=scenario)
+    for path in write_plots(result, args.out):
+        print(path)
+    return 0
+
+
+def _command_replay(args: argparse.Namespace) -> int:
+    from drake_vs.replay import write_replay
+
+    scenarios = [_scenario(args, method) for method in _methods(args)]
+    args.html.parent.mkdir(parents=True, exist_ok=True)  # fail before simulating
+    path = write_replay(args.html, [run(scenario=s) for s in scenarios])
+    print(path)
+    return 0
 
 
 def _format_value(value) -> str:
@@ -196,7 +239,8 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     command = {"run": _command_run, "diagrams": _command_diagrams,
                "showcase": _command_showcase, "reproduce": _command_reproduce,
-               "experiment": _command_experiment, "study": _command_study}[args.command]
+               "experiment": _command_experiment, "study": _command_study,
+               "plot": _command_plot, "replay": _command_replay}[args.command]
     try:
         return command(args)
     except (ConfigError, RenderError, OSError) as error:

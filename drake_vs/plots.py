@@ -1,0 +1,200 @@
+"""Plots of one run, from the logs it keeps (issue 7), in the manner of Corke's toolbox
+(plot_p, plot_vel, plot_pose, plot_error, plot_jcond). Each returns its matplotlib Figure and
+never shows it."""
+
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from drake_vs import metrics
+from drake_vs.files import write_bytes_atomically
+from drake_vs.geometry import (
+    rotations_from_quaternions,
+    stacked_interaction_matrix,
+)
+from drake_vs.projection import points_in_cameras
+from drake_vs.simulate import RunResult
+
+TWIST_LABELS = ["v_x (m/s)", "v_y (m/s)", "v_z (m/s)", "ω_x (rad/s)", "ω_y (rad/s)",
+                "ω_z (rad/s)"]
+
+
+def _title(result: RunResult) -> str:
+    s = result.scenario
+    return f"{s.method}, {s.task} {s.amount:g}: {result.metrics.termination}"
+
+
+def feature_tracks(result: RunResult, axis=None):
+    """Image-plane tracks of every feature, with the image border, start (o) and goal (*)."""
+    figure, axis = _figure(axis)
+    uv = result.image_points.reshape(len(result.t), -1, 2)
+    for i in range(uv.shape[1]):
+        axis.plot(uv[:, i, 0], uv[:, i, 1], linewidth=1.0, label=f"point {i}")
+    axis.plot(uv[0, :, 0], uv[0, :, 1], "ko", markersize=4, label="start")
+    goal = result.s_star.reshape(-1, 2)
+    axis.plot(goal[:, 0], goal[:, 1], "k*", markersize=7, label="goal")
+    width, height = result.scenario.camera.image_size_px
+    axis.add_patch(plt.Rectangle((0, 0), width, height, fill=False, color="black"))
+    u, v = uv[..., 0], uv[..., 1]
+    axis.set_xlim(min(-20.0, np.nanmin(u) - 20), max(width + 20, np.nanmax(u) + 20))
+    axis.set_ylim(max(height + 20, np.nanmax(v) + 20), min(-20.0, np.nanmin(v) - 20))
+    axis.set_aspect("equal")
+    axis.set_xlabel("u (px)")
+    axis.set_ylabel("v (px)")
+    axis.set_title("feature tracks", fontsize=9)
+    return figure
+
+
+def twist(result: RunResult, axis=None):
+    """The commanded camera twist V_C against time."""
+    figure, axis = _figure(axis)
+    for k, label in enumerate(TWIST_LABELS):
+        axis.plot(result.t, result.V_C[:, k], label=label)
+    axis.set_xlabel("t (s)")
+    axis.set_title("camera twist V_C", fontsize=9)
+    axis.legend(fontsize=6)
+    return figure
+
+
+def camera_pose(result: RunResult, axes=None):
+    """The camera position p_WC and the rotation θu(R_DC) from the goal, against time."""
+    if axes is None:
+        figure, axes = plt.subplots(2, 1, figsize=(5, 5), layout="constrained", sharex=True)
+    else:
+        figure = axes[0].figure
+    for k, name in enumerate("xyz"):
+        axes[0].plot(result.t, result.p_WC[:, k], label=f"p_WC {name} (m)")
+    theta_u = rotation_from_goal(result)
+    for k, name in enumerate("xyz"):
+        axes[1].plot(result.t, np.degrees(theta_u[:, k]), label=f"θu {name} (deg)")
+    axes[1].set_xlabel("t (s)")
+    for axis in axes:
+        axis.legend(fontsize=6)
+    axes[0].set_title("camera position and rotation from the goal", fontsize=9)
+    return figure
+
+
+def rotation_from_goal(result: RunResult) -> np.ndarray:
+    """θu(R_DC(t)) (n×3, rad): the camera's rotation relative to the goal."""
+    from drake_vs.diagram import X_WO
+    from drake_vs.geometry import theta_u
+
+    R_WD = (X_WO @ result.scenario.goal_pose()).rotation().matrix()
+    return np.array([theta_u(R_WD.T @ R) for R in rotations_from_quaternions(result.q_WC)])
+
+
+def pixel_error(result: RunResult, axis=None):
+    """The mean pixel error, on a log scale, with the convergence threshold."""
+    figure, axis = _figure(axis)
+    axis.semilogy(result.t, metrics.mean_pixel_error(result.image_points, result.s_star),
+                  label="mean pixel error")
+    axis.axhline(result.scenario.convergence_px, color="gray", linestyle="--",
+                 label="convergence threshold")
+    axis.set_xlabel("t (s)")
+    axis.set_ylabel("px")
+    axis.set_title("mean pixel error", fontsize=9)
+    axis.legend(fontsize=6)
+    return figure
+
+
+def interaction_condition(result: RunResult) -> np.ndarray | None:
+    """The condition number of the law's interaction matrix at each logged step (true
+    depths), or None for a law without one (PBVS).
+
+    IBVS: the stacked L of its depth mode; Deguchi: L_ω; partitioned: its four-axis L_xy;
+    shortest-path and hybrid: L_ωxy of the control point (the object origin); 2.5-D: the
+    translation block L_v of its reference point.
+    """
+    scenario = result.scenario
+    method = scenario.method
+    if method == "pbvs":
+        return None
+    from drake_vs.diagram import X_WO
+
+    R_WC = rotations_from_quaternions(result.q_WC)
+    p_CP = points_in_cameras(R_WC, result.p_WC, X_WO.multiply(scenario.target.p_OP.T).T)
+    p_CO = points_in_cameras(R_WC, result.p_WC, X_WO.translation()[None, :])[:, 0]
+    values = []
+    for k in range(len(result.t)):
+        xy, Z = p_CP[k, :, :2] / p_CP[k, :, 2:], p_CP[k, :, 2]
+        x, y = p_CO[k, :2] / p_CO[k, 2]
+        if method == "ibvs":
+            from drake_vs.control.ibvs import ibvs_interaction_matrix
+            from drake_vs.control.image_based import desired_view
+
+            xy_star, Z_star = desired_view(scenario.goal_pose(), scenario.target)
+            matrix = ibvs_interaction_matrix(xy, Z, xy_star, Z_star, scenario.ibvs_depth)
+        elif method == "deguchi":
+            matrix = stacked_interaction_matrix(xy, Z)[:, 3:]
+        elif method == "partitioned":
+            matrix = stacked_interaction_matrix(xy, Z)[:, [0, 1, 3, 4]]
+        elif method == "2.5d":
+            matrix = np.array([[-1.0, 0.0, x], [0.0, -1.0, y], [0.0, 0.0, -1.0]])
+        else:  # shortest-path, hybrid
+            matrix = np.array([[x * y, -(1 + x * x)], [1 + y * y, -x * y]])
+        values.append(np.linalg.cond(matrix) if np.all(np.isfinite(matrix)) else np.nan)
+    return np.array(values)
+
+
+def condition_number(result: RunResult, axis=None):
+    """The condition number of the law's interaction matrix against time (see
+    ``interaction_condition``); an empty panel saying so for PBVS."""
+    figure, axis = _figure(axis)
+    values = interaction_condition(result)
+    if values is None:
+        axis.text(0.5, 0.5, f"{result.scenario.method}: no interaction matrix", ha="center",
+                  va="center", transform=axis.transAxes)
+    else:
+        axis.plot(result.t, values, label="condition number")
+        axis.set_yscale("log")
+        axis.legend(fontsize=6)
+    axis.set_xlabel("t (s)")
+    axis.set_title("interaction matrix conditioning", fontsize=9)
+    return figure
+
+
+def overview(result: RunResult):
+    """All the plots of one run in one figure."""
+    figure = plt.figure(figsize=(14, 8), layout="constrained")
+    grid = figure.add_gridspec(2, 4)
+    feature_tracks(result, figure.add_subplot(grid[:, 0:2]))
+    twist(result, figure.add_subplot(grid[0, 2]))
+    pixel_error(result, figure.add_subplot(grid[0, 3]))
+    pose_grid = grid[1, 2].subgridspec(2, 1)
+    camera_pose(result, [figure.add_subplot(pose_grid[0]), figure.add_subplot(pose_grid[1])])
+    condition_number(result, figure.add_subplot(grid[1, 3]))
+    figure.suptitle(_title(result), fontsize=10)
+    return figure
+
+
+PLOTS = {"overview": overview, "feature_tracks": feature_tracks, "twist": twist,
+         "camera_pose": camera_pose, "pixel_error": pixel_error,
+         "condition_number": condition_number}
+
+
+def _figure(axis):
+    if axis is None:
+        figure, axis = plt.subplots(figsize=(5, 4), layout="constrained")
+        return figure, axis
+    return axis.figure, axis
+
+
+def write_plots(result: RunResult, folder: Path) -> list[Path]:
+    """Every plot of the run as PNG and SVG in ``folder`` (atomic writes); the paths."""
+    paths = []
+    for name, function in PLOTS.items():
+        figure = function(result)
+        for suffix in (".png", ".svg"):
+            buffer = io.BytesIO()
+            figure.savefig(buffer, format=suffix[1:], dpi=110)
+            path = Path(folder) / f"{name}{suffix}"
+            write_bytes_atomically(path, buffer.getvalue())
+            paths.append(path)
+        plt.close(figure)
+    return paths
