@@ -24,6 +24,13 @@ run_tests() {  # $1: interpreter, $2: virtual environment folder
   "$2/bin/python" -m pytest -q
 }
 
+# The replay's browser test needs Chromium (Debian's package); without it that test is skipped.
+if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+  echo "== installing chromium for the browser test"
+  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; } \
+    >/dev/null 2>&1 || echo "chromium could not be installed: the browser test will be skipped"
+fi
+
 run_tests python3 .venv-test
 python312=$(find_python312 || true)
 if [ -n "${python312}" ] && [ "$(python3 -c 'import sys; print(sys.version_info[:2])')" != "(3, 12)" ]; then

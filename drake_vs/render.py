@@ -127,14 +127,49 @@ def svg_signature(svg_text: str) -> str | None:
     return None
 
 
+# The run the README's overview figure shows: IBVS backing away under a large rotation.
+OVERVIEW = {"method": "ibvs", "task": "optical-axis-rotation", "amount": 120.0}
+OVERVIEW_STEM = "overview_ibvs_optical_axis_rotation_120"
+
+
+def overview_signature() -> str:
+    """A hash of what the overview figure depends on: the simulating code and the plots."""
+    from drake_vs import plots
+    from drake_vs.study import code_fingerprint
+
+    text = code_fingerprint() + Path(plots.__file__).read_text(encoding="utf-8")
+    return hashlib.sha256((text + repr(sorted(OVERVIEW.items()))).encode()).hexdigest()
+
+
+def render_overview_svg() -> str:
+    """The overview plots of the OVERVIEW run as SVG, signed like the diagrams."""
+    import io
+
+    import matplotlib
+
+    from drake_vs import plots
+    from drake_vs.api import run_task
+
+    matplotlib.rcParams["svg.hashsalt"] = "drake-vs"  # stable ids in the SVG
+    figure = plots.overview(run_task(OVERVIEW["method"], OVERVIEW["task"], OVERVIEW["amount"]))
+    buffer = io.StringIO()
+    figure.savefig(buffer, format="svg", metadata={"Date": None})
+    plots.plt.close(figure)
+    head, _, tail = buffer.getvalue().partition("\n")
+    return f"{head}\n{SIGNATURE_PREFIX}{overview_signature()} -->\n{tail}"
+
+
 def write_method_diagrams(folder: Path) -> list[Path]:
-    """Render every diagram variant to ``folder/<stem>.svg``; returns the paths."""
+    """Render every diagram variant to ``folder/<stem>.svg``, and the README's overview
+    figure; returns the paths."""
     paths = []
     for stem, (method, estimator) in diagram_variants().items():
         path = folder / f"{stem}.svg"
         write_text_atomically(path, render_svg(method_diagram(method, estimator)))
         paths.append(path)
-    return paths
+    path = folder / f"{OVERVIEW_STEM}.svg"
+    write_text_atomically(path, render_overview_svg())
+    return [*paths, path]
 
 
 def stale_method_diagrams(folder: Path) -> list[str]:
@@ -145,4 +180,8 @@ def stale_method_diagrams(folder: Path) -> list[str]:
         current = structure_signature(method_diagram(method, estimator))
         if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != current:
             stale.append(stem)
+    path = folder / f"{OVERVIEW_STEM}.svg"
+    if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != (
+            overview_signature()):
+        stale.append(OVERVIEW_STEM)
     return stale

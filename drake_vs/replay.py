@@ -110,7 +110,7 @@ def replay_html(results: list[RunResult]) -> str:
             root = f"/laws/{index}_{method}"
             meshcat.SetTransform(root, RigidTransform(side_by_side_offset(index, len(results))))
             for i, point in enumerate(p_WP):
-                meshcat.SetObject(f"{root}/target/point_{i}", Sphere(0.025),
+                meshcat.SetObject(f"{root}/target/point_{i}", Sphere(0.04),
                                   Rgba(*TARGET_COLOUR, 1.0))
                 meshcat.SetTransform(f"{root}/target/point_{i}", RigidTransform(point))
             meshcat.SetLine(f"{root}/target/outline", np.vstack([plane, plane[:1]]).T, 4.0,

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from drake_vs.methods import METHODS
 from drake_vs.render import (
+    OVERVIEW_STEM,
     diagram_structure,
     diagram_variants,
     method_diagram,
@@ -62,4 +63,4 @@ def test_stale_detection(tmp_path):
     (tmp_path / "shortest-path.svg").unlink()
     assert stale_method_diagrams(tmp_path) == ["pbvs", "shortest-path"]
     assert sorted(p.stem for p in tmp_path.glob("*.svg")) == sorted(
-        set(diagram_variants()) - {"shortest-path"})
+        (set(diagram_variants()) | {OVERVIEW_STEM}) - {"shortest-path"})

@@ -1,0 +1,94 @@
+"""Per-run plots (issue 7): the plotted data are the run's logs, and the files are images."""
+
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import matplotlib.image
+import numpy as np
+import pytest
+from pydrake.math import RotationMatrix
+
+from drake_vs import plots, run_task
+
+
+@pytest.fixture(scope="module")
+def result():
+    return run_task("ibvs", "general-motion", 40.0)
+
+
+def test_feature_tracks_are_the_logged_image_points(result):
+    axis = plots.feature_tracks(result).axes[0]
+    uv = result.image_points.reshape(len(result.t), -1, 2)
+    for i in range(uv.shape[1]):
+        np.testing.assert_array_equal(axis.get_lines()[i].get_xydata(), uv[:, i])
+    start, goal = axis.get_lines()[uv.shape[1]:uv.shape[1] + 2]
+    np.testing.assert_array_equal(start.get_xydata(), uv[0])
+    np.testing.assert_array_equal(goal.get_xydata(), result.s_star.reshape(-1, 2))
+    border = axis.patches[0]
+    assert (border.get_width(), border.get_height()) == (1024.0, 1024.0)
+
+
+def test_twist_pose_and_error_are_the_logs(result):
+    lines = plots.twist(result).axes[0].get_lines()
+    for k in range(6):
+        np.testing.assert_array_equal(lines[k].get_xdata(), result.t)
+        np.testing.assert_array_equal(lines[k].get_ydata(), result.V_C[:, k])
+    position, rotation = plots.camera_pose(result).axes
+    for k in range(3):
+        np.testing.assert_array_equal(position.get_lines()[k].get_ydata(), result.p_WC[:, k])
+    # θu of R_DC by Drake's angle–axis (the goal is aligned with W in the standard set-up).
+    expected = np.array([(lambda a: a.angle() * a.axis())(RotationMatrix(R).ToAngleAxis())
+                         for R in result.R_WC])
+    for k in range(3):
+        np.testing.assert_allclose(rotation.get_lines()[k].get_ydata(),
+                                   np.degrees(expected[:, k]), atol=1e-9)
+    error_axis = plots.pixel_error(result).axes[0]
+    difference = (result.image_points - result.s_star).reshape(len(result.t), -1, 2)
+    np.testing.assert_allclose(error_axis.get_lines()[0].get_ydata(),
+                               np.sqrt((difference ** 2).sum(axis=2)).mean(axis=1))
+    assert error_axis.get_yscale() == "log"
+
+
+def test_condition_number_of_ibvs_against_a_second_formulation(result):
+    values = plots.condition_number(result).axes[0].get_lines()[0].get_ydata()
+    for k in (0, len(result.t) // 2, len(result.t) - 1):
+        R_WC, p_WC = result.R_WC[k], result.p_WC[k]
+        p_CP = (np.array(result.scenario.target.points_O) - p_WC) @ R_WC
+        rows = []
+        for X, Y, Z in p_CP:
+            x, y = X / Z, Y / Z
+            rows += [[-1 / Z, 0, x / Z, x * y, -(1 + x * x), y],
+                     [0, -1 / Z, y / Z, 1 + y * y, -x * y, -x]]
+        sigma = np.linalg.svd(np.array(rows), compute_uv=False)
+        assert values[k] == pytest.approx(sigma[0] / sigma[-1], rel=1e-9)
+    pbvs = run_task("pbvs", "general-motion", 10.0)
+    assert plots.interaction_condition(pbvs) is None
+    assert "no interaction matrix" in plots.condition_number(pbvs).axes[0].texts[0].get_text()
+
+
+def test_written_plots_are_valid_images(result, tmp_path):
+    paths = plots.write_plots(result, tmp_path)
+    assert {p.stem for p in paths} == set(plots.PLOTS)
+    for path in paths:
+        if path.suffix == ".png":
+            assert matplotlib.image.imread(path).shape[0] > 100
+        else:
+            assert ET.parse(path).getroot().tag.endswith("svg")
+    assert not list(tmp_path.glob(".*"))  # no temporary files left
+
+
+def drake_vs(*args):
+    return subprocess.run([sys.executable, "-m", "drake_vs.cli", *args], capture_output=True,
+                          text=True, timeout=120, check=False)
+
+
+def test_plot_command(tmp_path):
+    done = drake_vs("plot", "--method", "pbvs", "--task", "y-axis-rotation", "--amount", "20",
+                    "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert len(done.stdout.split()) == 2 * len(plots.PLOTS)
+    for args in (["--method", "magic"], ["--method", "pbvs", "--out", "/proc/no/such"]):
+        bad = drake_vs("plot", "--task", "y-axis-rotation", "--amount", "20", *args)
+        assert bad.returncode == 2
+        assert len(bad.stderr.strip().splitlines()) == 1
