@@ -159,11 +159,9 @@ class Scenario:
 
     def validate(self) -> None:
         """Raise ConfigError naming the first invalid field."""
-        from drake_vs.methods import METHODS
+        from drake_vs.methods import METHODS, check_methods
 
-        if self.method not in METHODS:
-            raise ConfigError(f"unknown method {self.method!r}; choose one of: "
-                              + ", ".join(METHODS))
+        check_methods([self.method])
         try:
             check_task(self.task, float(self.amount))
             self.camera.validate()

@@ -41,14 +41,14 @@ class ServoLoop:
     X_WD: RigidTransform
     s_star: np.ndarray  # (2N,) px, the goal image
     # The ZeroOrderHolds and DiscreteTimeDelays between the camera and its readers.
-    sensor_stages: list[LeafSystem] = dc.field(default_factory=list)
+    # (signal name, system): "image_points" or "depths".
+    sensor_stages: list[tuple[str, LeafSystem]] = dc.field(default_factory=list)
 
     def prime_sensor(self, root_context) -> None:
         """Fill the frame holds and delay lines with the image at the initial time, as if
         the camera had been still before it (their default state is zeros)."""
         projection_context = self.projection.GetMyContextFromRoot(root_context)
-        for stage in self.sensor_stages:
-            name = "image_points" if stage.get_name().startswith("image_points") else "depths"
+        for name, stage in self.sensor_stages:
             value = self.projection.GetOutputPort(name).Eval(projection_context)
             context = stage.GetMyMutableContextFromRoot(root_context)
             state = context.get_mutable_discrete_state_vector()
@@ -111,7 +111,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
     # What the estimators and laws see: the camera's image and depths, sampled once per frame
     # and delayed by whole frames when the scenario's sensor says so.
-    sensor_stages: list[LeafSystem] = []
+    sensor_stages: list[tuple[str, LeafSystem]] = []
     sources = {}
     for name, size in (("image_points", 2 * count), ("depths", count)):
         port = projection.GetOutputPort(name)
@@ -127,7 +127,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
                     DiscreteTimeDelay(sensor.frame_period_s, sensor.latency_frames, size))
             builder.Connect(port, stage.get_input_port())
             port = stage.get_output_port()
-            sensor_stages.append(stage)
+            sensor_stages.append((name, stage))
         sources[name] = port
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)

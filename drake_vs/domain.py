@@ -27,7 +27,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from drake_vs.api import scenario_with
 from drake_vs.campaign import DaskConfig, RunSpec, run_campaign
 from drake_vs.config import ConfigError, Scenario
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, check_methods
 from drake_vs.projection import points_in_camera, project
 
 OUTCOMES = ("converged", "horizon", "features_left_image", "point_behind_camera", "singular",
@@ -144,12 +144,7 @@ class DomainStudy:
     map_distance_bins: int = 6
 
     def validate(self) -> None:
-        for name in self.methods:
-            if name not in METHODS:
-                raise ConfigError(f"unknown method {name!r}; choose one of: "
-                                  + ", ".join(METHODS))
-        if not self.methods:
-            raise ConfigError("methods: a study needs at least one law")
+        check_methods(self.methods)
         self.sampling.validate()
         self.scenario.validate()
 

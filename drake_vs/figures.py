@@ -49,13 +49,14 @@ def series(rows: list[dict], task: str, method: str, column: str
     return amounts, values
 
 
-def _save(figure, stem: Path) -> list[Path]:
+def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
+    """Write ``stem``.png and ``stem``.svg atomically, close the figure; the two paths."""
     paths = []
     for suffix in (".png", ".svg"):
         buffer = io.BytesIO()
-        figure.savefig(buffer, format=suffix[1:], dpi=120, bbox_inches="tight",
+        figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches="tight",
                        metadata={"Date": None} if suffix == ".svg" else None)
-        path = stem.with_suffix(suffix)
+        path = Path(stem).with_suffix(suffix)
         write_bytes_atomically(path, buffer.getvalue())
         paths.append(path)
     plt.close(figure)
@@ -87,7 +88,7 @@ def task_figure(rows: list[dict], task: str, methods: list[str], stem: Path) -> 
     axes[0][0].legend(fontsize=7)
     figure.suptitle(f"Fig. {number}: {task.replace('-', ' ')} (x at 0 s: never converged)",
                     fontsize=10)
-    return _save(figure, stem)
+    return save_figure(figure, stem)
 
 
 def trajectory_figure(trajectories: dict[str, dict[str, np.ndarray]], methods: list[str],
@@ -117,4 +118,4 @@ def trajectory_figure(trajectories: dict[str, dict[str, np.ndarray]], methods: l
         axis.set_ylabel("v (px)")
     axes[0][0].legend(fontsize=7, loc="upper right")
     figure.suptitle(title, fontsize=10)
-    return _save(figure, stem)
+    return save_figure(figure, stem)

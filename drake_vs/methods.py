@@ -82,6 +82,19 @@ def _two_and_half_d(scenario: Scenario) -> LeafSystem:
                                  goal_distance_estimate_m=goal_distance_estimate(scenario))
 
 
+def check_methods(names) -> None:
+    """Raise ConfigError unless every name is a law of METHODS (and there is one)."""
+    from drake_vs.config import ConfigError
+
+    names = list(names)
+    if not names:
+        raise ConfigError("methods: name at least one law")
+    for name in names:
+        if name not in METHODS:
+            raise ConfigError(f"unknown method {name!r}; choose one of: "
+                              + ", ".join(METHODS))
+
+
 METHODS: dict[str, MethodSpec] = {
     "pbvs": MethodSpec("position-based visual servoing (SPEC §3 law 1)", _pbvs,
                        ("fiore", "true")),

@@ -2,7 +2,6 @@
 (plot_p, plot_vel, plot_pose, plot_error, plot_jcond). Each returns its matplotlib Figure and
 never shows it."""
 
-import io
 from pathlib import Path
 
 import matplotlib
@@ -13,8 +12,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs import metrics
-from drake_vs.files import write_bytes_atomically
 from drake_vs.geometry import (
+    interaction_matrix,
     rotations_from_quaternions,
     stacked_interaction_matrix,
 )
@@ -136,8 +135,8 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
             matrix = stacked_interaction_matrix(xy, Z)[:, [0, 1, 3, 4]]
         elif method == "2.5d":
             matrix = np.array([[-1.0, 0.0, x], [0.0, -1.0, y], [0.0, 0.0, -1.0]])
-        else:  # shortest-path, hybrid
-            matrix = np.array([[x * y, -(1 + x * x)], [1 + y * y, -x * y]])
+        else:  # shortest-path, hybrid: L_ωxy, columns 4–5 of L (any depth)
+            matrix = interaction_matrix(x, y, 1.0)[:, 3:5]
         values.append(np.linalg.cond(matrix) if np.all(np.isfinite(matrix)) else np.nan)
     return np.array(values)
 
@@ -187,14 +186,9 @@ def _figure(axis):
 
 def write_plots(result: RunResult, folder: Path) -> list[Path]:
     """Every plot of the run as PNG and SVG in ``folder`` (atomic writes); the paths."""
+    from drake_vs.figures import save_figure
+
     paths = []
     for name, function in PLOTS.items():
-        figure = function(result)
-        for suffix in (".png", ".svg"):
-            buffer = io.BytesIO()
-            figure.savefig(buffer, format=suffix[1:], dpi=110)
-            path = Path(folder) / f"{name}{suffix}"
-            write_bytes_atomically(path, buffer.getvalue())
-            paths.append(path)
-        plt.close(figure)
+        paths += save_figure(function(result), Path(folder) / name, dpi=110)
     return paths

@@ -10,7 +10,7 @@ from pydrake.common.yaml import yaml_dump_typed
 from drake_vs.api import scenario_with
 from drake_vs.campaign import DaskConfig, RunSpec, run_campaign
 from drake_vs.config import ConfigError, Scenario, load_scenario
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, check_methods
 from drake_vs.study import TaskSweep
 
 
@@ -67,12 +67,9 @@ class RobustnessStudy:
         Raises:
             ConfigError: naming the first invalid law, start or condition.
         """
-        if not self.methods or not self.starts or not self.conditions:
-            raise ConfigError("a robustness study needs methods, starts and conditions")
-        for name in self.methods:
-            if name not in METHODS:
-                raise ConfigError(f"unknown method {name!r}; choose one of: "
-                                  + ", ".join(METHODS))
+        check_methods(self.methods)
+        if not self.starts or not self.conditions:
+            raise ConfigError("a robustness study needs starts and conditions")
         runs = []
         for condition in self.conditions:
             try:

@@ -24,8 +24,8 @@ from drake_vs.domain import (
     success_map,
     summarise,
 )
-from drake_vs.figures import NAMES, STYLES
-from drake_vs.files import write_bytes_atomically, write_text_atomically
+from drake_vs.figures import NAMES, STYLES, save_figure
+from drake_vs.files import write_text_atomically
 from drake_vs.robustness import RobustnessStudy, run_robustness_study
 from drake_vs.study import TABLE_COLUMNS, format_cell
 
@@ -62,17 +62,6 @@ def _csv(rows: list[dict], columns: list[str]) -> str:
     return buffer.getvalue()
 
 
-def _save(figure, stem: Path) -> list[Path]:
-    paths = []
-    for suffix in (".png", ".svg"):
-        buffer = io.BytesIO()
-        figure.savefig(buffer, format=suffix[1:], dpi=110, bbox_inches="tight")
-        write_bytes_atomically(stem.with_suffix(suffix), buffer.getvalue())
-        paths.append(stem.with_suffix(suffix))
-    plt.close(figure)
-    return paths
-
-
 def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[Path]:
     """Success rates with 95 % intervals and failure reasons; distributions of time to
     convergence and path length ratio; success maps over rotation angle × distance."""
@@ -97,7 +86,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     reasons.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
     reasons.set_ylabel("fraction of runs")
     reasons.legend(fontsize=7)
-    paths += _save(figure, folder / "success_and_outcomes")
+    paths += save_figure(figure, folder / "success_and_outcomes")
 
     figure, (times, ratios) = plt.subplots(1, 2, figsize=(11, 3.6), layout="constrained")
     for method in study.methods:
@@ -115,7 +104,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     for axis in (times, ratios):
         axis.set_ylabel("runs")
     times.legend(fontsize=7)
-    paths += _save(figure, folder / "distributions")
+    paths += save_figure(figure, folder / "distributions")
 
     rotation_edges = np.linspace(0.0, 180.0, study.map_rotation_bins + 1)
     distances = [r["distance_m"] for r in rows]
@@ -137,7 +126,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
         axis.set_visible(False)
     if image is not None:
         figure.colorbar(image, ax=axes, label="success rate")
-    paths += _save(figure, folder / "success_maps")
+    paths += save_figure(figure, folder / "success_maps")
     return paths
 
 
@@ -196,7 +185,7 @@ def robustness_figures(study: RobustnessStudy, rows: list[dict], folder: Path) -
                 axis.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=6,
                           color="white")
         figure.colorbar(image, ax=axis)
-    return _save(figure, folder / "robustness")
+    return save_figure(figure, folder / "robustness")
 
 
 def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Path]) -> str:

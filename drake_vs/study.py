@@ -24,7 +24,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from drake_vs.api import scenario_with
 from drake_vs.config import ConfigError, Scenario, layer_yaml
 from drake_vs.files import write_bytes_atomically, write_text_atomically
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, check_methods
 from drake_vs.tasks import TASKS
 
 # The laws of the paper's own panels (its Figs. 2–7).
@@ -68,10 +68,7 @@ class Study:
 
     def validate(self) -> None:
         """Raise ConfigError naming the first invalid field (every run's Scenario included)."""
-        for name in (*self.methods, *self.paper_methods):
-            if name not in METHODS:
-                raise ConfigError(f"unknown method {name!r}; choose one of: "
-                                  + ", ".join(METHODS))
+        check_methods([*self.methods, *self.paper_methods])
         if not set(self.paper_methods) <= set(self.methods):
             raise ConfigError("paper_methods must be among methods")
         if not self.tasks:
