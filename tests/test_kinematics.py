@@ -73,3 +73,12 @@ def test_derivatives_on_fixed_input():
         X_WC.rotation().matrix() @ skew(V_C[3:]),
         atol=1e-5,
     )
+
+
+def test_set_pose_writes_the_state():
+    kinematics = CameraKinematics()
+    context = kinematics.CreateDefaultContext()
+    X_WC = RigidTransform(RollPitchYaw(0.4, -0.1, 2.0), [1.0, -2.0, 0.5])
+    kinematics.set_pose(context, X_WC)
+    np.testing.assert_allclose(kinematics.GetOutputPort("X_WC").Eval(context).GetAsMatrix4(),
+                               X_WC.GetAsMatrix4(), atol=1e-12)

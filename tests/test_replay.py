@@ -73,7 +73,8 @@ def test_paths_are_the_logged_paths_and_the_cameras_are_animated(html, runs):
 
 def test_written_atomically(runs, tmp_path):
     path = write_replay(tmp_path / "replay.html", runs[:1])
-    assert path.read_text().startswith("<!DOCTYPE html>") or "<html" in path.read_text()[:500]
+    text = path.read_text()
+    assert "<html" in text[:1000] and text.rstrip().endswith("</html>")
     assert not list(tmp_path.glob(".*"))
     with pytest.raises(ValueError):
         write_replay(tmp_path / "empty.html", [])
