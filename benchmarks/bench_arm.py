@@ -17,9 +17,9 @@ import time
 from pathlib import Path
 
 from drake_vs import run_task
-from drake_vs.arm_study import ArmStudy, run_arm_study, scaled_scene
+from drake_vs.studies.arm import ArmStudy, run_arm_study, scaled_scene
 from drake_vs.config import Scenario
-from drake_vs.study import Study
+from drake_vs.studies.benchmark import Study
 
 CASES = [
     ("pbvs", "optical-axis-rotation", 120.0),

@@ -12,8 +12,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_vs.reproduce import reproduce
-from drake_vs.study import Study
+from drake_vs.presentation.reproduce import reproduce
+from drake_vs.studies.benchmark import Study
 
 
 def main() -> None:

@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-import reference_loop
+from support import reference_loop
 
 from drake_vs import run_task
 

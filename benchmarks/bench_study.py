@@ -9,7 +9,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_vs.studies import load_study_file, run_studies
+from drake_vs.presentation.study_reports import load_study_file, run_studies
 
 
 def main() -> None:

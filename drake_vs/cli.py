@@ -10,10 +10,10 @@ from pathlib import Path
 from drake_vs.api import scenario_with
 from drake_vs.config import ConfigError, Scenario, load_scenario
 from drake_vs.methods import METHODS
-from drake_vs.render import RenderError, stale_method_diagrams, write_method_diagrams
-from drake_vs.reproduce import EXPERIMENTS, experiment, reproduce
+from drake_vs.presentation.render import RenderError, stale_method_diagrams, write_method_diagrams
+from drake_vs.presentation.reproduce import EXPERIMENTS, experiment, reproduce
 from drake_vs.simulate import RunResult, run
-from drake_vs.study import Study, load_study
+from drake_vs.studies.benchmark import Study, load_study
 from drake_vs.tasks import TASKS
 
 # Representative amounts for the showcase: one run per task and law.
@@ -122,7 +122,7 @@ def _methods(args: argparse.Namespace) -> list[str]:
 
 
 def _command_plot(args: argparse.Namespace) -> int:
-    from drake_vs.plots import write_plots
+    from drake_vs.presentation.plots import write_plots
 
     methods = _methods(args)
     if len(methods) != 1:
@@ -136,7 +136,7 @@ def _command_plot(args: argparse.Namespace) -> int:
 
 
 def _command_replay(args: argparse.Namespace) -> int:
-    from drake_vs.replay import write_replay
+    from drake_vs.presentation.replay import write_replay
 
     scenarios = [_scenario(args, method) for method in _methods(args)]
     args.html.parent.mkdir(parents=True, exist_ok=True)  # fail before simulating
@@ -224,7 +224,7 @@ def _command_experiment(args: argparse.Namespace) -> int:
 
 
 def _command_study(args: argparse.Namespace) -> int:
-    from drake_vs.studies import load_study_file, run_studies
+    from drake_vs.presentation.study_reports import load_study_file, run_studies
 
     study = load_study_file(filename=args.config, data=args.overrides)
     if args.scheduler is not None:

@@ -8,7 +8,7 @@ import pytest
 from pydrake.math import RotationMatrix
 
 from drake_vs import run_task
-from drake_vs.arm_study import scaled_scene
+from drake_vs.studies.arm import scaled_scene
 from drake_vs.config import Scenario
 
 SCALE = 0.3  # the scene the arm study uses: everything below is inside the PUMA's reach

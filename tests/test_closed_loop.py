@@ -3,7 +3,7 @@ an independent plain-numpy loop solved by scipy (tests/reference_loop.py)."""
 
 import numpy as np
 import pytest
-import reference_loop
+from support import reference_loop
 
 from drake_vs import run_task
 from drake_vs.camera import PinholeCamera

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from poses import random_camera_pose
+from support.poses import random_camera_pose
 from pydrake.math import RigidTransform
 
 from drake_vs import run_task

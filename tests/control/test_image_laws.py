@@ -5,8 +5,8 @@ import math
 
 import numpy as np
 import pytest
-from image_motion import image_rate, measured_interaction_matrix, moved_points
-from poses import random_camera_pose
+from support.image_motion import image_rate, measured_interaction_matrix, moved_points
+from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 

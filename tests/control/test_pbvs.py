@@ -1,7 +1,7 @@
 """PBVS (SPEC §3 law 1) at random poses, against an independent evaluation."""
 
 import numpy as np
-from poses import random_camera_pose
+from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 

@@ -6,7 +6,7 @@ taken from drake_vs, and the task Jacobian J is assembled from it in the test.
 
 import numpy as np
 import pytest
-from poses import random_camera_pose
+from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 

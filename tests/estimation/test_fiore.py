@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from poses import random_pose_with_points_in_front
+from support.poses import random_pose_with_points_in_front
 from pydrake.math import RigidTransform, RollPitchYaw
 
 from drake_vs import run_task

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from poses import random_camera_pose
+from support.poses import random_camera_pose
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import Simulator

@@ -156,8 +156,8 @@ OVERVIEW_STEM = "overview_ibvs_optical_axis_rotation_120"
 
 def overview_signature() -> str:
     """A hash of what the overview figure depends on: the simulating code and the plots."""
-    from drake_vs import plots
-    from drake_vs.study import code_fingerprint
+    from drake_vs.presentation import plots
+    from drake_vs.studies.benchmark import code_fingerprint
 
     text = code_fingerprint() + Path(plots.__file__).read_text(encoding="utf-8")
     return hashlib.sha256((text + repr(sorted(OVERVIEW.items()))).encode()).hexdigest()
@@ -169,7 +169,7 @@ def render_overview_svg() -> str:
 
     import matplotlib
 
-    from drake_vs import plots
+    from drake_vs.presentation import plots
     from drake_vs.api import run_task
 
     matplotlib.rcParams["svg.hashsalt"] = "drake-vs"  # stable ids in the SVG

@@ -10,8 +10,8 @@ import math
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
 
-from drake_vs.figures import NAMES, series
-from drake_vs.study import Study
+from drake_vs.presentation.figures import NAMES, series
+from drake_vs.studies.benchmark import Study
 
 PAPER = ("pbvs", "shortest-path", "deguchi")
 

@@ -25,7 +25,7 @@ from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs.api import scenario_with
-from drake_vs.campaign import DaskConfig, RunSpec, run_campaign
+from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
 from drake_vs.config import ConfigError, Scenario
 from drake_vs.methods import METHODS, check_methods
 from drake_vs.projection import points_in_camera, project
@@ -177,7 +177,7 @@ def run_domain_study(study: DomainStudy, *, results_dir: Path, dask: DaskConfig,
     """
     from pydrake.common.yaml import yaml_dump_typed
 
-    from drake_vs.study import TABLE_COLUMNS, code_fingerprint
+    from drake_vs.studies.benchmark import TABLE_COLUMNS, code_fingerprint
 
     study.validate()
     dask.validate()

@@ -24,7 +24,7 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_vs.api import scenario_with
-from drake_vs.arm_study import ArmStudy
+from drake_vs.studies.arm import ArmStudy
 from drake_vs.config import ConfigError, Scenario, layer_yaml
 from drake_vs.files import write_bytes_atomically, write_text_atomically
 from drake_vs.methods import METHODS, check_methods
@@ -68,7 +68,7 @@ class Study:
     trajectory_amount: float = 60.0
     # Worker processes; 0 for one per core.
     workers: int = 0
-    # Every law on an eye-in-hand PUMA 560 (drake_vs.arm_study); None to leave it out.
+    # Every law on an eye-in-hand PUMA 560 (drake_vs.studies.arm); None to leave it out.
     arm: ArmStudy | None = dc.field(default_factory=ArmStudy)
 
     def validate(self) -> None:
@@ -121,17 +121,16 @@ def load_study(*, filename: str | Path | None = None,
                       what="study configuration")
 
 
-# Modules that only present results: editing them does not invalidate cached runs.
-PRESENTATION_MODULES = {"cli.py", "figures.py", "render.py", "report.py", "reproduce.py",
-                        "arm_report.py", "replay.py", "plots.py"}
+# What only presents results or takes commands: editing it does not invalidate cached runs.
+NOT_SIMULATING = {"presentation", "cli.py"}
 
 
 def code_fingerprint() -> str:
     """A hash of the source that simulates: a cached run is reused only by the same code."""
     digest = hashlib.sha256()
-    package = Path(__file__).resolve().parent
+    package = Path(__file__).resolve().parents[1]
     for path in sorted(package.rglob("*.py")):
-        if path.name in PRESENTATION_MODULES:
+        if NOT_SIMULATING & {path.relative_to(package).parts[0]}:
             continue
         digest.update(path.relative_to(package).as_posix().encode())
         digest.update(path.read_bytes())

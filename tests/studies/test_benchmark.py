@@ -15,10 +15,10 @@ import matplotlib.image
 import pytest
 
 from drake_vs import ConfigError
-from drake_vs.arm_report import claim_verdict
-from drake_vs.report import findings
-from drake_vs.reproduce import reproduce
-from drake_vs.study import METRIC_COLUMNS, TABLE_COLUMNS, load_study
+from drake_vs.presentation.arm_report import claim_verdict
+from drake_vs.presentation.report import findings
+from drake_vs.presentation.reproduce import reproduce
+from drake_vs.studies.benchmark import METRIC_COLUMNS, TABLE_COLUMNS, load_study
 
 SMALL = """
 tasks:

@@ -4,7 +4,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from drake_vs.methods import METHODS
-from drake_vs.render import (
+from drake_vs.presentation.render import (
     ARM_DIAGRAMS,
     OVERVIEW_STEM,
     diagram_structure,
@@ -17,7 +17,7 @@ from drake_vs.render import (
     write_method_diagrams,
 )
 
-DIAGRAMS = Path(__file__).resolve().parents[1] / "diagrams"
+DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
 
 
 def test_committed_diagrams_are_current():

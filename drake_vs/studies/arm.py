@@ -28,9 +28,9 @@ from drake_vs.arm.config import ArmConfig
 from drake_vs.config import ConfigError, Scenario
 from drake_vs.tasks import TASKS
 
-# drake_vs.study holds a Study's ArmStudy: its own imports come late, inside the functions.
+# drake_vs.studies.benchmark holds a Study's ArmStudy: its own imports come late, inside the functions.
 if TYPE_CHECKING:
-    from drake_vs.study import Study
+    from drake_vs.studies.benchmark import Study
 
 ARM_COLUMNS = [
     "min_joint_limit_margin", "limiting_joint", "joint_limit_reached", "joint_limit_time_s",
@@ -42,7 +42,7 @@ SET_COLUMNS = ["set", "pose", "rotation_deg", "distance_m"]
 
 def arm_table_columns() -> list[str]:
     """The columns of arm_runs.csv: which set, the benchmark's columns, the arm's metrics."""
-    from drake_vs.study import TABLE_COLUMNS
+    from drake_vs.studies.benchmark import TABLE_COLUMNS
 
     return SET_COLUMNS + TABLE_COLUMNS + ARM_COLUMNS
 
@@ -70,7 +70,7 @@ class ArmStudy:
     # The standard scene scaled by this (module docstring).
     scene_scale: float = 0.3
     arm: ArmConfig = dc.field(default_factory=ArmConfig)
-    # Random starting poses: drake_vs.domain's default distribution (its translation box
+    # Random starting poses: drake_vs.studies.domain's default distribution (its translation box
     # scaled with the scene), this many, from this seed; on the finite image plane.
     random_poses: int = 300
     seed: int = 2004
@@ -86,7 +86,7 @@ class ArmStudy:
 
     def sampling(self):
         """The random poses' PoseSampling, its box scaled with the scene."""
-        from drake_vs.domain import PoseSampling
+        from drake_vs.studies.domain import PoseSampling
 
         default = PoseSampling()
         return PoseSampling(
@@ -106,8 +106,8 @@ class ArmStudy:
                 for method in study.methods]
 
     def poses(self, study: "Study") -> list:
-        """The random starting poses (drake_vs.domain.StartPose)."""
-        from drake_vs.domain import sample_pose
+        """The random starting poses (drake_vs.studies.domain.StartPose)."""
+        from drake_vs.studies.domain import sample_pose
 
         base = self._finite(self.base(study))
         return [sample_pose(self.sampling(), i, base) for i in range(self.random_poses)]
@@ -134,7 +134,7 @@ def run_arm_study(arm_study: ArmStudy, study: "Study", *, results_dir: Path) -> 
     Raises:
         ConfigError: for an invalid study, before anything runs.
     """
-    from drake_vs.study import TABLE_COLUMNS, run_scenarios
+    from drake_vs.studies.benchmark import TABLE_COLUMNS, run_scenarios
 
     start = time.perf_counter()
     arm_study.validate()
@@ -180,7 +180,7 @@ class LimitSummary:
 def summarise_limits(rows: list[dict], methods: list[str], set_name: str | None = None
                      ) -> list[LimitSummary]:
     """Per law: reachable runs, runs that reached a joint limit, converged runs."""
-    from drake_vs.domain import wilson_interval
+    from drake_vs.studies.domain import wilson_interval
 
     summaries = []
     for method in methods:

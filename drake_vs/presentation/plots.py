@@ -186,7 +186,7 @@ def _figure(axis):
 
 def write_plots(result: RunResult, folder: Path) -> list[Path]:
     """Every plot of the run as PNG and SVG in ``folder`` (atomic writes); the paths."""
-    from drake_vs.figures import save_figure
+    from drake_vs.presentation.figures import save_figure
 
     paths = []
     for name, function in PLOTS.items():

@@ -19,7 +19,7 @@ from pydrake.common.schema import Transform
 
 from drake_vs import run_task
 from drake_vs.cli import main
-from drake_vs.replay import (
+from drake_vs.presentation.replay import (
     COLOURS,
     JOINT_RADIUS_M,
     TARGET_COLOUR,

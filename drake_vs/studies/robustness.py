@@ -8,10 +8,10 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_dump_typed
 
 from drake_vs.api import scenario_with
-from drake_vs.campaign import DaskConfig, RunSpec, run_campaign
+from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
 from drake_vs.config import ConfigError, Scenario, load_scenario
 from drake_vs.methods import METHODS, check_methods
-from drake_vs.study import TaskSweep
+from drake_vs.studies.benchmark import TaskSweep
 
 
 @dc.dataclass
@@ -95,7 +95,7 @@ class RobustnessStudy:
 def run_robustness_study(study: RobustnessStudy, *, results_dir: Path, dask: DaskConfig,
                          client=None) -> list[dict]:
     """Run the study (cached, resumable); one row per (condition, start, law)."""
-    from drake_vs.study import TABLE_COLUMNS, code_fingerprint
+    from drake_vs.studies.benchmark import TABLE_COLUMNS, code_fingerprint
 
     dask.validate()
     runs = study.runs()

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from pydrake.math import RotationMatrix
 
-from drake_vs import plots, run_task
+from drake_vs import run_task
+from drake_vs.presentation import plots
 
 
 @pytest.fixture(scope="module")

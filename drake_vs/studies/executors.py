@@ -22,7 +22,7 @@ from pydrake.common.yaml import yaml_load_typed
 from pydrake.math import RigidTransform
 
 from drake_vs.config import ConfigError, Scenario
-from drake_vs.study import Progress, code_fingerprint, record_path, store
+from drake_vs.studies.benchmark import Progress, code_fingerprint, record_path, store
 
 
 @dc.dataclass(frozen=True)
@@ -92,7 +92,7 @@ class DaskConfig:
 
 def run_batch(batch: list[tuple[str, RunSpec]]) -> list[tuple[str, dict]]:
     """A Dask task: run each (key, RunSpec); their summaries."""
-    from drake_vs.study import summarise_run
+    from drake_vs.studies.benchmark import summarise_run
 
     return [(key, summarise_run(spec.scenario())) for key, spec in batch]
 
