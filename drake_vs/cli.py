@@ -7,8 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from drake_vs.api import scenario_with
-from drake_vs.config import ConfigError, Scenario, load_scenario
+from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
 from drake_vs.methods import METHODS
 from drake_vs.presentation.render import RenderError, stale_method_diagrams, write_method_diagrams
 from drake_vs.presentation.reproduce import EXPERIMENTS, experiment, reproduce

@@ -8,20 +8,18 @@ import dataclasses as dc
 import math
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from pydrake.common.schema import Transform
-from pydrake.common.yaml import yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_load_typed
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.errors import ConfigError
 from drake_vs.tasks import TASKS, check_task
-
-
-class ConfigError(ValueError):
-    """A configuration that cannot be run; the message names the offending field."""
 
 
 def default_simulator_config() -> SimulatorConfig:
@@ -123,7 +121,7 @@ class Scenario:
     X_OD: Transform = dc.field(default_factory=default_X_OD)
     # The initial camera pose in the goal frame D; None for the task's (SPEC §6). When given,
     # task and amount only label the run.
-    initial_pose_D: Transform | None = None
+    X_DC_initial: Transform | None = None
     # Simulated horizon, s.
     horizon_s: float = 30.0
     # Convergence: mean pixel distance to the goal features below this, px.
@@ -185,13 +183,13 @@ class Scenario:
                               + ", ".join(DEPTH_MODES))
         if not (math.isfinite(self.goal_distance_scale) and self.goal_distance_scale > 0):
             raise ConfigError(f"goal_distance_scale must be > 0, got {self.goal_distance_scale}")
-        if self.initial_pose_D is not None:
+        if self.X_DC_initial is not None:
             try:
-                X_DC = self.initial_pose_D.GetDeterministicValue()
+                X_DC = self.X_DC_initial.GetDeterministicValue()
             except Exception as error:
-                raise ConfigError(f"initial_pose_D: {error}") from None
+                raise ConfigError(f"X_DC_initial: {error}") from None
             if not np.all(np.isfinite(X_DC.GetAsMatrix4())):
-                raise ConfigError("initial_pose_D must be finite")
+                raise ConfigError("X_DC_initial must be finite")
         if self.goal_distance_estimate_m is not None and not (
             math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
         ):
@@ -232,6 +230,19 @@ class Scenario:
             arm_setup_for(self)
 
 
+# Fields that were renamed: old spelling → new. Either way in, the error names the new one.
+RENAMED_FIELDS = {"initial_pose_D": "X_DC_initial"}
+
+
+def _renamed_field_error(names: Iterable[str]) -> ConfigError | None:
+    """The error for the first renamed field among ``names``, if any."""
+    for name in names:
+        if name in RENAMED_FIELDS:
+            return ConfigError(f"{name} was renamed {RENAMED_FIELDS[name]}: write "
+                               f"{RENAMED_FIELDS[name]} (the same value)")
+    return None
+
+
 def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
                texts: Iterable[str] = (), what: str = "configuration"):
     """``defaults``, then a YAML file, then YAML texts, each through ``yaml_load_typed``.
@@ -252,6 +263,10 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
         raise
     except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
         first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
+        renamed = _renamed_field_error(
+            name for name in RENAMED_FIELDS if f"'{name}'" in first_line)
+        if renamed is not None:
+            raise renamed from None
         raise ConfigError(f"{what}: {first_line}") from None
     return result
 
@@ -269,3 +284,27 @@ def load_scenario(
     """
     return layer_yaml(Scenario, defaults if defaults is not None else Scenario(),
                       filename=filename, texts=() if data is None else (data,))
+
+
+def scenario_with(base: Scenario | None = None, **overrides: Any) -> Scenario:
+    """A Scenario with fields replaced; a dict value for a nested config is merged into it.
+
+    Raises:
+        ConfigError: for a field the Scenario does not have, or a value of the wrong type.
+    """
+    scenario = base if base is not None else Scenario()
+    fields = {field.name for field in dc.fields(Scenario)}
+    unknown = sorted(set(overrides) - fields)
+    renamed = _renamed_field_error(unknown)
+    if renamed is not None:
+        raise renamed
+    if unknown:
+        raise ConfigError(
+            f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(sorted(fields))}"
+        )
+    nested = {key: value for key, value in overrides.items() if isinstance(value, dict)}
+    direct = {key: value for key, value in overrides.items() if key not in nested}
+    scenario = dc.replace(scenario, **direct)
+    if nested:
+        scenario = load_scenario(data=yaml_dump(nested), defaults=scenario)
+    return scenario

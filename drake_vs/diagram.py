@@ -94,8 +94,8 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
 
 def task_initial_pose(scenario: Scenario, X_WD: RigidTransform) -> RigidTransform:
     """X_WC(0) of the free camera: the given initial pose, or the task's (SPEC §6)."""
-    if scenario.initial_pose_D is not None:
-        return X_WD @ scenario.initial_pose_D.GetDeterministicValue()
+    if scenario.X_DC_initial is not None:
+        return X_WD @ scenario.X_DC_initial.GetDeterministicValue()
     return initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)
 
 

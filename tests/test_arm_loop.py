@@ -8,8 +8,8 @@ import pytest
 from pydrake.math import RotationMatrix
 
 from drake_vs import run_task
-from drake_vs.studies.arm import scaled_scene
 from drake_vs.config import Scenario
+from drake_vs.studies.arm import scaled_scene
 
 SCALE = 0.3  # the scene the arm study uses: everything below is inside the PUMA's reach
 TIGHT = {"accuracy": 1e-10}

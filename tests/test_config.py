@@ -3,7 +3,7 @@
 import pytest
 
 from drake_vs import ConfigError, Scenario, load_scenario, run_task
-from drake_vs.api import scenario_with
+from drake_vs.config import scenario_with
 
 YAML = """
 method: pbvs

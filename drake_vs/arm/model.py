@@ -105,7 +105,7 @@ class ArmModel:
         self.plant.SetPositions(self.context, q)
         return self.X_WB @ self.camera_frame.CalcPoseInWorld(self.context)
 
-    def X_WF_frames(self, q: np.ndarray) -> list[RigidTransform]:
+    def X_WL_links(self, q: np.ndarray) -> list[RigidTransform]:
         """The pose in W of every body frame at q, in body-index order (the base first; the
         plant's world body is left out), for drawing the arm."""
         self.plant.SetPositions(self.context, q)

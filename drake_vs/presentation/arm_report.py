@@ -10,8 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 from drake_vs.presentation.figures import NAMES, STYLES, save_figure
+from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 
 SETS = (("sweep", "task sweeps"), ("random", "random poses"))
 # The laws the paper says drive the camera on complex Cartesian paths (its Secs. I, VII),

@@ -169,8 +169,8 @@ def render_overview_svg() -> str:
 
     import matplotlib
 
-    from drake_vs.presentation import plots
     from drake_vs.api import run_task
+    from drake_vs.presentation import plots
 
     matplotlib.rcParams["svg.hashsalt"] = "drake-vs"  # stable ids in the SVG
     figure = plots.overview(run_task(OVERVIEW["method"], OVERVIEW["task"], OVERVIEW["amount"]))

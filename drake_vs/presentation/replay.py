@@ -141,12 +141,12 @@ class _ArmDrawing:
 
     def poses(self, q: np.ndarray) -> tuple[list[RigidTransform], RigidTransform]:
         """(X_WB of each moving body, X_WC of the camera frame) at joint positions q."""
-        frames = self.model.X_WF_frames(q)  # body-index order, the plant's world left out
+        frames = self.model.X_WL_links(q)  # body-index order, the plant's world left out
         return ([frames[int(body.index()) - 1] for body in self.moving],
                 self.model.X_WC(q))
 
     def X_WBase(self) -> RigidTransform:
-        return self.model.X_WF_frames(np.zeros(self.model.num_joints))[
+        return self.model.X_WL_links(np.zeros(self.model.num_joints))[
             int(self.base.index()) - 1]
 
 

@@ -9,12 +9,12 @@ and ``REPORT.md``; runs come from ``results_dir/cache`` when they are there.
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.presentation.arm_report import arm_figure, arm_section
-from drake_vs.studies.arm import ArmResults, arm_table_columns, run_arm_study
 from drake_vs.config import ConfigError
-from drake_vs.presentation.figures import FIGURES, task_figure, trajectory_figure
 from drake_vs.files import write_text_atomically
+from drake_vs.presentation.arm_report import arm_figure, arm_section
+from drake_vs.presentation.figures import FIGURES, task_figure, trajectory_figure
 from drake_vs.presentation.report import findings, report_markdown
+from drake_vs.studies.arm import ArmResults, arm_table_columns, run_arm_study
 from drake_vs.studies.benchmark import (
     Study,
     StudyResults,

@@ -12,8 +12,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.studies.executors import DaskConfig
 from drake_vs.config import ConfigError, layer_yaml
+from drake_vs.files import write_text_atomically
+from drake_vs.presentation.figures import NAMES, STYLES, save_figure
+from drake_vs.studies.benchmark import TABLE_COLUMNS, columns_csv
 from drake_vs.studies.domain import (
     OUTCOMES,
     POSE_COLUMNS,
@@ -22,10 +24,8 @@ from drake_vs.studies.domain import (
     success_map,
     summarise,
 )
-from drake_vs.presentation.figures import NAMES, STYLES, save_figure
-from drake_vs.files import write_text_atomically
+from drake_vs.studies.executors import DaskConfig
 from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
-from drake_vs.studies.benchmark import TABLE_COLUMNS, columns_csv
 
 
 @dc.dataclass

@@ -23,12 +23,11 @@ from typing import TYPE_CHECKING
 from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform
 
-from drake_vs.api import scenario_with
 from drake_vs.arm.config import ArmConfig
-from drake_vs.config import ConfigError, Scenario
+from drake_vs.config import ConfigError, Scenario, scenario_with
 from drake_vs.tasks import TASKS
 
-# drake_vs.studies.benchmark holds a Study's ArmStudy: its own imports come late, inside the functions.
+# drake_vs.studies.benchmark holds a Study's ArmStudy: its imports of it come late.
 if TYPE_CHECKING:
     from drake_vs.studies.benchmark import Study
 
@@ -117,7 +116,7 @@ class ArmStudy:
 
     def pose_scenarios(self, study: "Study", poses: list) -> list[Scenario]:
         base = self._finite(self.base(study))
-        return [scenario_with(base, method=method, initial_pose_D=Transform(pose.X_DC))
+        return [scenario_with(base, method=method, X_DC_initial=Transform(pose.X_DC))
                 for pose in poses for method in study.methods]
 
 

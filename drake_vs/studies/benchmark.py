@@ -23,11 +23,10 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from drake_vs.api import scenario_with
-from drake_vs.studies.arm import ArmStudy
-from drake_vs.config import ConfigError, Scenario, layer_yaml
+from drake_vs.config import ConfigError, Scenario, layer_yaml, scenario_with
 from drake_vs.files import write_bytes_atomically, write_text_atomically
 from drake_vs.methods import METHODS, check_methods
+from drake_vs.studies.arm import ArmStudy
 from drake_vs.tasks import TASKS
 
 # The laws of the paper's own panels (its Figs. 2–7).
@@ -170,11 +169,7 @@ def _simulate(scenario: Scenario):
 
 
 def _summary(result, scenario: Scenario) -> dict:
-    summary = result.summary()
-    summary["initial_feature_excursion_px"] = float(np.nanmax(np.linalg.norm(
-        result.image_points[0].reshape(-1, 2) - np.asarray(scenario.camera.principal_point_px),
-        axis=1)))
-    return summary
+    return result.summary()
 
 
 def run_one(scenario_yaml: str, with_trajectory: bool) -> tuple[dict, dict | None]:

@@ -24,11 +24,10 @@ from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.api import scenario_with
-from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
-from drake_vs.config import ConfigError, Scenario
+from drake_vs.config import ConfigError, Scenario, scenario_with
 from drake_vs.methods import METHODS, check_methods
 from drake_vs.projection import points_in_camera, project
+from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
 
 OUTCOMES = ("converged", "horizon", "features_left_image", "point_behind_camera", "singular",
             "diverged")
@@ -161,7 +160,7 @@ class DomainStudy:
         """The Scenario of one run (what ``RunSpec.scenario`` rebuilds on a worker)."""
         return scenario_with(self.scenario, method=method,
                              estimator=self.estimator_for(method),
-                             initial_pose_D=Transform(pose.X_DC))
+                             X_DC_initial=Transform(pose.X_DC))
 
 
 POSE_COLUMNS = ["pose", "rotation_deg", "distance_m", "axis_x", "axis_y", "axis_z",
@@ -188,7 +187,7 @@ def run_domain_study(study: DomainStudy, *, results_dir: Path, dask: DaskConfig,
     base = yaml_dump_typed(study.scenario)
     runs = [(pose, method, RunSpec.make(base, method=method,
                                         estimator=study.estimator_for(method),
-                                        initial_pose_D=pose.X_DC.GetAsMatrix4().tolist()))
+                                        X_DC_initial=pose.X_DC.GetAsMatrix4().tolist()))
             for pose in poses for method in study.methods]
     records = run_campaign([spec for _, _, spec in runs], results_dir=results_dir,
                            config=dask, label="domain", client=client, on_result=on_result)

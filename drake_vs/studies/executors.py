@@ -31,7 +31,7 @@ class RunSpec:
     as plain JSON values: cheap to send, hash and rebuild, thousands of times."""
 
     base: str
-    # method, task, amount, estimator, and initial_pose_D as a 4×4 matrix (nested lists).
+    # method, task, amount, estimator, and X_DC_initial as a 4×4 matrix (nested lists).
     changes: str  # JSON, keys sorted
 
     @staticmethod
@@ -44,9 +44,9 @@ class RunSpec:
 
     def scenario(self) -> Scenario:
         changes = json.loads(self.changes)
-        pose = changes.pop("initial_pose_D", None)
+        pose = changes.pop("X_DC_initial", None)
         if pose is not None:
-            changes["initial_pose_D"] = Transform(RigidTransform(np.asarray(pose)))
+            changes["X_DC_initial"] = Transform(RigidTransform(np.asarray(pose)))
         return dc.replace(_parse_base(self.base), **changes)
 
 

@@ -7,11 +7,10 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump_typed
 
-from drake_vs.api import scenario_with
-from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
-from drake_vs.config import ConfigError, Scenario, load_scenario
+from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
 from drake_vs.methods import METHODS, check_methods
 from drake_vs.studies.benchmark import TaskSweep
+from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
 
 
 @dc.dataclass

@@ -10,7 +10,7 @@ import pytest
 import drake_vs
 import drake_vs.cli
 from drake_vs import ConfigError
-from drake_vs.api import scenario_with
+from drake_vs.config import scenario_with
 
 METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
 GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]  # ArmConfig's default goal
@@ -156,7 +156,7 @@ def test_an_initial_configuration_outside_the_limits_is_unreachable(joint, value
 def test_an_initial_camera_pose_the_arm_cannot_reach():
     """A far initial camera pose (given in the goal frame, 3 m back) is unreachable."""
     result = drake_vs.run_task(METHOD, TASK, AMOUNT,
-                               initial_pose_D={"translation": [0.0, 0.0, -3.0]}, arm={})
+                               X_DC_initial={"translation": [0.0, 0.0, -3.0]}, arm={})
     assert result.metrics.termination == "unreachable"
     assert "cannot reach the initial camera pose" in result.termination_message
 

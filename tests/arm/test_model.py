@@ -126,7 +126,7 @@ def test_body_frames_are_the_dh_frames_turned_by_their_joint(rng):
         frames = dh_frames(q)
         expected = ([T_WB] + [T_WB @ frames[i] @ rot_z(q[i]) for i in range(6)]
                     + [T_WB @ frames[6]])
-        found = model.X_WF_frames(q)
+        found = model.X_WL_links(q)
         assert len(found) == len(expected)
         for X, T in zip(found, expected, strict=True):
             np.testing.assert_allclose(X.GetAsMatrix4(), T, rtol=0, atol=1e-12)

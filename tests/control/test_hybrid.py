@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from support.poses import random_camera_pose
 from pydrake.math import RigidTransform
+from support.poses import random_camera_pose
 
 from drake_vs import run_task
 from drake_vs.camera import Target

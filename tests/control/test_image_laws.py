@@ -5,10 +5,10 @@ import math
 
 import numpy as np
 import pytest
-from support.image_motion import image_rate, measured_interaction_matrix, moved_points
-from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
+from support.image_motion import image_rate, measured_interaction_matrix, moved_points
+from support.poses import random_camera_pose
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control import (

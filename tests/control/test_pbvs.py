@@ -1,9 +1,9 @@
 """PBVS (SPEC §3 law 1) at random poses, against an independent evaluation."""
 
 import numpy as np
-from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
+from support.poses import random_camera_pose
 
 from drake_vs.control import PbvsController, pbvs_velocity
 

@@ -6,9 +6,9 @@ taken from drake_vs, and the task Jacobian J is assembled from it in the test.
 
 import numpy as np
 import pytest
-from support.poses import random_camera_pose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
+from support.poses import random_camera_pose
 
 from drake_vs.control import ShortestPathController, shortest_path_velocity
 from drake_vs.geometry import DegenerateGeometryError

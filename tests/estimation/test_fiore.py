@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from support.poses import random_pose_with_points_in_front
 from pydrake.math import RigidTransform, RollPitchYaw
+from support.poses import random_pose_with_points_in_front
 
 from drake_vs import run_task
 from drake_vs.camera import PinholeCamera, Target

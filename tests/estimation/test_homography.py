@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-from support.poses import random_camera_pose
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
+from support.poses import random_camera_pose
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.estimation import HomographyEstimator, decompose_homography, euclidean_homography

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from drake_vs import ConfigError, run_task
-from drake_vs.studies.executors import DaskConfig, connect
-from drake_vs.studies.domain import DomainStudy, PoseSampling, run_domain_study, sample_pose
-from drake_vs.studies.robustness import Condition, RobustnessStudy
-from drake_vs.simulate import run
 from drake_vs.presentation.study_reports import load_study_file, run_studies
+from drake_vs.simulate import run
 from drake_vs.studies.benchmark import TaskSweep
+from drake_vs.studies.domain import DomainStudy, PoseSampling, run_domain_study, sample_pose
+from drake_vs.studies.executors import DaskConfig, connect
+from drake_vs.studies.robustness import Condition, RobustnessStudy
 
 
 def test_ideal_options_reproduce_the_ideal_run_exactly():
