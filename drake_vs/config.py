@@ -18,7 +18,10 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.ibvs import DEPTH_MODES
 from drake_vs.errors import ConfigError
+from drake_vs.estimation import check_target_for
+from drake_vs.methods import METHODS, check_methods
 from drake_vs.tasks import TASKS, check_task
 
 
@@ -133,7 +136,7 @@ class Scenario:
     # The integrator (Drake's SimulatorConfig; runge_kutta5 as SPEC §2).
     simulator_config: SimulatorConfig = dc.field(default_factory=default_simulator_config)
     # None: the camera is a free body driven by V_C (the paper). Otherwise the camera rides
-    # on the flange of this arm (issue 8): V_C is mapped to joint velocities.
+    # on the flange of this arm: V_C is mapped to joint velocities.
     arm: ArmConfig | None = None
 
     def goal_pose(self) -> RigidTransform:
@@ -146,8 +149,6 @@ class Scenario:
 
     def resolved_estimator(self) -> str:
         """The estimator actually used: "auto" resolved for the method."""
-        from drake_vs.methods import METHODS
-
         if self.estimator == "auto":
             estimators = METHODS[self.method].estimators
             return estimators[0] if estimators else "none"
@@ -160,9 +161,9 @@ class Scenario:
         return self.camera.image_plane == "infinite"
 
     def validate(self) -> None:
-        """Raise ConfigError naming the first invalid field."""
-        from drake_vs.methods import METHODS, check_methods
-
+        """Raise ConfigError naming the first invalid field. What needs a built system (the
+        law's demands on the target and goal, the arm's model and reach) is checked where the
+        loop is built (``drake_vs.diagram``)."""
         check_methods([self.method])
         try:
             check_task(self.task, float(self.amount))
@@ -176,8 +177,6 @@ class Scenario:
         if self.estimator != "auto" and self.estimator not in allowed:
             raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method}; "
                               f"choose one of: auto, {', '.join(allowed)}")
-        from drake_vs.control.ibvs import DEPTH_MODES
-
         if self.ibvs_depth not in DEPTH_MODES:
             raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
                               + ", ".join(DEPTH_MODES))
@@ -215,19 +214,14 @@ class Scenario:
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
         try:
-            from drake_vs.estimation import check_target_for
-
             check_target_for(self.resolved_estimator(), self.target)
         except ValueError as error:
             raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
-        try:  # the law's own requirements on the target and the goal
-            METHODS[self.method].make_controller(self)
-        except ValueError as error:
-            raise ConfigError(f"{self.method}: {error}") from None
-        if self.arm is not None:  # its fields, the model loads, the goal is reachable
-            from drake_vs.diagram import arm_setup_for
-
-            arm_setup_for(self)
+        if self.arm is not None:  # its fields (the model and its reach: where it is built)
+            try:
+                self.arm.validate()
+            except ValueError as error:
+                raise ConfigError(str(error)) from None
 
 
 # Fields that were renamed: old spelling → new. Either way in, the error names the new one.

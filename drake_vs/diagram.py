@@ -1,4 +1,10 @@
-"""Wiring the servo loop: kinematics → projection → estimator → law → kinematics."""
+"""Wiring the servo loop: kinematics → projection → estimator → law → kinematics.
+
+A loop is built once for everything a scenario fixes but its start (task, amount,
+``X_DC_initial``); ``start_of`` gives a run's initial state, which the simulation sets in the
+loop's context, so one loop serves many runs. What needs a built system (the law's demands
+on the target and goal, the arm's model and reach) is checked here, once per loop.
+"""
 
 from __future__ import annotations
 
@@ -15,8 +21,9 @@ from pydrake.systems.primitives import (
 )
 
 from drake_vs.arm.kinematics import ArmKinematics
-from drake_vs.arm.setup import ArmSetup, ArmSetupError, make_arm_setup
-from drake_vs.config import ConfigError, Scenario
+from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
+from drake_vs.config import Scenario
+from drake_vs.errors import ConfigError
 from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.methods import METHODS
@@ -25,6 +32,16 @@ from drake_vs.tasks import initial_pose
 
 # The target frame is the world frame in the standard set-up (SPEC §2).
 X_WO = RigidTransform()
+
+
+@dc.dataclass(frozen=True)
+class Start:
+    """Where a run starts: the camera pose and, on an arm, the joints that put it there."""
+
+    X_WC_initial: RigidTransform
+    q_initial: np.ndarray | None = None
+    # Why the arm cannot start there (nothing is simulated); None when it can.
+    failure: str | None = None
 
 
 @dc.dataclass
@@ -39,24 +56,36 @@ class ServoLoop:
     # Loggers, one sample per integrator step: "state" (7, [q_WC; p_WC]), "image_points"
     # (2N, as measured), "V_C" (6); on an arm also "joint_positions", "joint_velocities".
     loggers: dict[str, VectorLogSink]
-    X_WC_initial: RigidTransform
     X_WD: RigidTransform
     s_star: np.ndarray  # (2N,) px, the goal image
     # The ZeroOrderHolds and DiscreteTimeDelays between the camera and its readers.
     # (signal name, system): "image_points" or "depths".
     sensor_stages: list[tuple[str, LeafSystem]] = dc.field(default_factory=list)
     # The arm carrying the camera, if any.
-    arm: ArmSetup | None = None
+    arm: ArmPlacement | None = None
 
     @property
     def camera_state_port(self) -> str:
         """The kinematics output holding [q_WC; p_WC] ("state" of the free camera)."""
         return "state" if self.arm is None else "camera_state"
 
-    @property
-    def start_failure(self) -> str | None:
-        """Why the arm cannot reach the initial pose (None: it can, or there is no arm)."""
-        return None if self.arm is None else self.arm.start_failure
+    def start_of(self, scenario: Scenario) -> Start:
+        """The initial state of the scenario's run on this loop."""
+        X_WC_initial = task_initial_pose(scenario, self.X_WD)
+        if self.arm is None:
+            return Start(X_WC_initial)
+        q_initial, failure = self.arm.initial_configuration(X_WC_initial)
+        if q_initial is not None:
+            X_WC_initial = self.arm.model.X_WC(q_initial)
+        return Start(X_WC_initial, q_initial, failure)
+
+    def set_start(self, root_context, start: Start) -> None:
+        """Put the loop's state in ``root_context`` at ``start``."""
+        context = self.kinematics.GetMyMutableContextFromRoot(root_context)
+        if self.arm is None:
+            self.kinematics.set_pose(context, start.X_WC_initial)
+        elif start.q_initial is not None:
+            context.SetContinuousState(start.q_initial)
 
     def prime_sensor(self, root_context) -> None:
         """Fill the frame holds and delay lines with the image at the initial time, as if
@@ -99,38 +128,54 @@ def task_initial_pose(scenario: Scenario, X_WD: RigidTransform) -> RigidTransfor
     return initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)
 
 
-def arm_setup_for(scenario: Scenario) -> ArmSetup:
-    """The scenario's arm placed for its goal and initial pose.
+def make_controller(scenario: Scenario) -> LeafSystem:
+    """The scenario's law as a system.
+
+    Raises:
+        ConfigError: when the law cannot serve the scenario's target or goal.
+    """
+    try:
+        return METHODS[scenario.method].make_controller(scenario)
+    except ValueError as error:
+        raise ConfigError(f"{scenario.method}: {error}") from None
+
+
+def arm_placement_for(scenario: Scenario) -> ArmPlacement:
+    """The scenario's arm placed for its goal.
 
     Raises:
         ConfigError: for a model that does not load or a goal the arm cannot reach.
     """
-    X_WD = X_WO @ scenario.goal_pose()
     try:
-        return make_arm_setup(scenario.arm, X_WD=X_WD,
-                              X_WC_initial=task_initial_pose(scenario, X_WD))
+        return place_arm(scenario.arm, X_WD=X_WO @ scenario.goal_pose())
     except ArmSetupError as error:
         raise ConfigError(str(error)) from None
 
 
-def _add_kinematics(builder: DiagramBuilder, scenario: Scenario, X_WC_initial: RigidTransform
-                    ) -> tuple[LeafSystem, RigidTransform, ArmSetup | None]:
-    """The free camera, or the arm carrying it; and the initial camera pose it starts at."""
+def check_buildable(scenario: Scenario) -> None:
+    """Raise ConfigError if a loop cannot be built for the scenario (the checks that
+    ``make_diagram`` makes, without building it)."""
+    make_controller(scenario)
+    if scenario.arm is not None:
+        arm_placement_for(scenario)
+
+
+def _add_kinematics(builder: DiagramBuilder, scenario: Scenario, X_WD: RigidTransform
+                    ) -> tuple[LeafSystem, ArmPlacement | None]:
+    """The free camera, or the arm carrying it, at the scenario's start by default."""
+    X_WC_initial = task_initial_pose(scenario, X_WD)
     if scenario.arm is None:
         return (builder.AddNamedSystem("camera_kinematics",
-                                       CameraKinematics(X_WC_initial=X_WC_initial)),
-                X_WC_initial, None)
-    setup = arm_setup_for(scenario)
-    q_initial = setup.q_initial if setup.q_initial is not None else setup.q_goal
+                                       CameraKinematics(X_WC_initial=X_WC_initial)), None)
+    placement = arm_placement_for(scenario)
+    q_initial, _ = placement.initial_configuration(X_WC_initial)
     arm = scenario.arm
     kinematics = builder.AddNamedSystem("arm_kinematics", ArmKinematics(
-        model=setup.model, q_initial=q_initial, mapping=arm.mapping,
-        dls_max_damping=arm.dls_max_damping,
+        model=placement.model, q_initial=q_initial if q_initial is not None
+        else placement.q_goal, mapping=arm.mapping, dls_max_damping=arm.dls_max_damping,
         dls_singular_value_threshold=arm.dls_singular_value_threshold,
         dik_time_step_s=arm.dik_time_step_s))
-    if setup.q_initial is not None:
-        X_WC_initial = setup.model.X_WC(setup.q_initial)
-    return kinematics, X_WC_initial, setup
+    return kinematics, placement
 
 
 def make_diagram(*, scenario: Scenario) -> ServoLoop:
@@ -138,14 +183,20 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
 
     The diagram exports the output ports ``X_WC``, ``image_points``, ``depths`` and ``V_C``.
 
+    Its default context starts at the scenario's start; ``ServoLoop.start_of`` and
+    ``set_start`` run it from another.
+
     Args:
         scenario: a validated Scenario (see ``Scenario.validate``).
+
+    Raises:
+        ConfigError: when the law or the arm cannot serve the scenario.
     """
     X_WD = X_WO @ scenario.goal_pose()
     s_star = goal_image(scenario, X_WD)
+    controller = make_controller(scenario)
     builder = DiagramBuilder()
-    kinematics, X_WC_initial, arm = _add_kinematics(
-        builder, scenario, task_initial_pose(scenario, X_WD))
+    kinematics, arm = _add_kinematics(builder, scenario, X_WD)
     camera_state = kinematics.GetOutputPort("state" if arm is None else "camera_state")
     sensor = scenario.sensor
     projection = builder.AddNamedSystem(
@@ -155,8 +206,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
                          noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed),
     )
     count = len(scenario.target.points_O)
-    controller = builder.AddNamedSystem(
-        "controller", METHODS[scenario.method].make_controller(scenario))
+    builder.AddNamedSystem("controller", controller)
     X_WC = kinematics.GetOutputPort("X_WC")
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
     # What the estimators and laws see: the camera's image and depths, sampled once per frame
@@ -219,7 +269,6 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         estimator=estimator,
         controller=controller,
         loggers=loggers,
-        X_WC_initial=X_WC_initial,
         X_WD=X_WD,
         s_star=s_star,
         sensor_stages=sensor_stages,

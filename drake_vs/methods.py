@@ -19,6 +19,7 @@ from drake_vs.control import (
     TwoAndHalfDController,
 )
 from drake_vs.control.homography_based import plane_distance_from_goal
+from drake_vs.errors import ConfigError
 from drake_vs.projection import points_in_camera, project
 
 if TYPE_CHECKING:
@@ -84,8 +85,6 @@ def _two_and_half_d(scenario: Scenario) -> LeafSystem:
 
 def check_methods(names) -> None:
     """Raise ConfigError unless every name is a law of METHODS (and there is one)."""
-    from drake_vs.config import ConfigError
-
     names = list(names)
     if not names:
         raise ConfigError("methods: name at least one law")

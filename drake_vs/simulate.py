@@ -1,28 +1,35 @@
-"""Running one servo loop to a termination reason, and its metrics (SPEC §2, §5)."""
+"""Running a servo loop to a termination reason, and its metrics (Gans et al. 2003).
+
+A loop is built once and run many times: ``run`` keeps the loops it built (``ServoRunner``),
+keyed by everything in the scenario but its start, and runs a scenario by setting its
+initial state in that loop's context and re-initialising the simulator. pydrake never frees
+a diagram of Python systems, so building one per run would grow the process by about
+650 kB a run; reuse keeps it flat.
+"""
 
 from __future__ import annotations
 
+import collections
 import dataclasses as dc
 import math
 import time
 
 import numpy as np
+from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
 from drake_vs import metrics
-from drake_vs.arm import metrics as arm_metrics
-from drake_vs.arm.setup import outside_limits
-from drake_vs.camera import PinholeCamera
+from drake_vs.arm.metrics import ArmMetrics
+from drake_vs.arm.model import ArmModel
+from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config import Scenario
-from drake_vs.diagram import X_WO, ServoLoop, make_diagram
-from drake_vs.geometry import (
-    DegenerateGeometryError,
-    rotation_from_quaternion,
-    rotations_from_quaternions,
-)
-from drake_vs.kinematics import camera_state_rate, pose_state
-from drake_vs.projection import points_in_cameras, project, project_many
+from drake_vs.dense_output import hermite, hermite_state
+from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
+from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
+from drake_vs.kinematics import pose_state
+from drake_vs.projection import points_in_cameras, project_many
+from drake_vs.termination import Termination, ideal_image
 
 
 @dc.dataclass
@@ -45,9 +52,11 @@ class RunResult:
     derivative_evaluations: int
     wall_time_s: float
     # On an arm (Scenario.arm): its metrics and joint trajectories (n, J), rad and rad/s.
-    arm_metrics: arm_metrics.ArmMetrics | None = None
+    arm_metrics: ArmMetrics | None = None
     joint_positions: np.ndarray | None = None
     joint_velocities: np.ndarray | None = None
+    # The arm's model, its base placed (for drawing the run).
+    arm_model: ArmModel | None = None
 
     @property
     def R_WC(self) -> np.ndarray:
@@ -80,119 +89,94 @@ class RunResult:
                 for k, v in data.items()}
 
 
-def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
-    R_WC = rotation_from_quaternion(state[:4])
-    p_CP = (p_WP - state[4:7]) @ R_WC
-    return project(camera, p_CP).ravel(), p_CP[:, 2]
+def loop_key(scenario: Scenario) -> str:
+    """What a built loop depends on: the scenario's YAML with its start left out."""
+    return yaml_dump_typed(dc.replace(scenario, task=Scenario.task, amount=Scenario.amount,
+                                      X_DC_initial=None))
 
 
-class _Termination:
-    """The per-step monitor: checks SPEC §5's termination reasons at each step's end, on the
-    true camera state (never on a noisy or sampled measurement)."""
+class ServoRunner:
+    """A servo loop built once, with its Simulator, run from many starts.
 
-    def __init__(self, loop: ServoLoop, scenario: Scenario) -> None:
-        self._state_port = loop.kinematics.GetOutputPort(loop.camera_state_port)
-        self._arm = loop.arm
-        # Joint limits end a run only under an unconstrained mapping (DLS); differential IK
-        # keeps q within them up to the integrator's error.
-        self._q_port = (loop.kinematics.GetOutputPort("joint_positions")
-                        if loop.arm is not None and scenario.arm.mapping == "dls" else None)
-        self._kinematics = loop.kinematics
-        self._diagram = loop.diagram
-        self._s_star = loop.s_star
-        self._finite_image = not scenario.infinite_image_plane()
-        self._stop_at_convergence = scenario.stop_at_convergence
-        self._convergence_px = scenario.convergence_px
-        self._camera = scenario.camera
-        self._p_WP = X_WO.multiply(scenario.target.p_OP.T).T
-        self._p_WO = X_WO.translation()
-        self._max_distance = scenario.divergence_factor * np.linalg.norm(
-            loop.X_WD.translation() - self._p_WO
-        )
-        self.reason = "horizon"
-        self.message = f"reached the horizon of {scenario.horizon_s:g} s"
+    Args:
+        scenario: a validated Scenario; its start is only the loop's default.
 
-    def check(self, state: np.ndarray, t: float, q: np.ndarray | None = None
-              ) -> tuple[str, str] | None:
-        """The termination reason and message for a camera state (and the arm's joint
-        positions q) at time t, if any."""
-        if not np.all(np.isfinite(state)):
-            return "diverged", f"the camera state became non-finite at t = {t:.4g} s"
-        if q is not None:
-            problem = outside_limits(self._arm.model, q)
-            if problem is not None:
-                return "joint_limit", f"{problem} at t = {t:.4g} s"
-        distance = np.linalg.norm(state[4:7] - self._p_WO)
-        if distance > self._max_distance:
-            return "diverged", f"the camera is {distance:.3g} m from the target at t = {t:.4g} s"
-        image_points, depths = ideal_image(state, self._camera, self._p_WP)
-        if np.min(depths) <= 0.0:
-            i = int(np.argmin(depths))
-            return ("point_behind_camera",
-                    f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s")
-        if self._finite_image and not self._camera.inside_image(image_points.reshape(-1, 2)):
-            return "features_left_image", f"a feature left the image at t = {t:.4g} s"
-        if self._stop_at_convergence and (
-            metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
-            < self._convergence_px
-        ):
-            return "converged", f"converged by the step ending at t = {t:.4g} s"
-        return None
+    Raises:
+        ConfigError: when the law or the arm cannot serve the scenario.
+    """
 
-    def __call__(self, root_context) -> EventStatus:
-        context = self._kinematics.GetMyContextFromRoot(root_context)
-        state = self._state_port.Eval(context)
-        q = self._q_port.Eval(context) if self._q_port is not None else None
-        found = self.check(state, root_context.get_time(), q)
-        if found is None:
-            return EventStatus.Succeeded()
-        self.reason, self.message = found
-        return EventStatus.ReachedTermination(self._diagram, self.message)
+    def __init__(self, scenario: Scenario) -> None:
+        self.loop = make_diagram(scenario=scenario)
+        self.simulator = Simulator(self.loop.diagram)
+        self._simulator_config = scenario.simulator_config
+        self._key = loop_key(scenario)
+
+    def run(self, scenario: Scenario) -> RunResult:
+        """Simulate ``scenario`` (the loop's, but for its start) and compute its metrics."""
+        if loop_key(scenario) != self._key:
+            raise ValueError("this ServoRunner's loop was built for another scenario")
+        return self._run(scenario)
+
+    def _run(self, scenario: Scenario) -> RunResult:
+        wall_start = time.perf_counter()
+        loop, simulator = self.loop, self.simulator
+        start = loop.start_of(scenario)
+        context = simulator.get_mutable_context()
+        loop.diagram.SetDefaultContext(context)
+        context.SetTime(0.0)
+        for logger in loop.loggers.values():
+            logger.FindMutableLog(context).Clear()
+        loop.set_start(context, start)
+        # A fresh integrator: one that has run keeps its step-size history.
+        ApplySimulatorConfig(self._simulator_config, simulator)
+        termination = Termination(loop, scenario)
+        simulator.set_monitor(termination)
+        _advance(simulator, loop, start, termination, scenario.horizon_s)
+        wall_time_s = time.perf_counter() - wall_start
+        integrator = simulator.get_integrator()
+        return _result(scenario, loop, start, termination, simulator.get_context(),
+                       integrator.get_num_steps_taken(),
+                       integrator.get_num_derivative_evaluations(), wall_time_s)
 
 
-def step_of(t: np.ndarray, time_s: float) -> int:
-    """k such that ``time_s`` lies in the logged step [t[k-1], t[k]] (clamped to the log)."""
-    return int(np.clip(np.searchsorted(t, time_s), 1, len(t) - 1))
+# Loops built so far, most recently used last: a study's runs share a few.
+_RUNNERS: collections.OrderedDict[str, ServoRunner] = collections.OrderedDict()
+MAX_RUNNERS = 64
 
 
-def hermite(t: np.ndarray, x: np.ndarray, x_dot: np.ndarray, time_s: float) -> np.ndarray:
-    """x at ``time_s`` between logged steps: the cubic Hermite interpolant of the step's end
-    values and rates, the dense output of the integrator's own step ends. (Drake's dense
-    output cannot be used here: it rejects the sub-epsilon steps that camera frames make.)
-    Only rows k-1 and k of ``x`` and ``x_dot`` are read (k = ``step_of(t, time_s)``)."""
-    k = step_of(t, time_s)
-    t0, t1 = t[k - 1], t[k]
-    h = t1 - t0
-    if h <= 1e-12:
-        return x[k]
-    s = (time_s - t0) / h
-    d0, d1 = x_dot[k - 1] * h, x_dot[k] * h
-    return ((2 * s**3 - 3 * s**2 + 1) * x[k - 1] + (s**3 - 2 * s**2 + s) * d0
-            + (-2 * s**3 + 3 * s**2) * x[k] + (s**3 - s**2) * d1)
+def runner_for(scenario: Scenario) -> ServoRunner:
+    """The built loop for ``scenario`` (built now if it is new)."""
+    key = loop_key(scenario)
+    runner = _RUNNERS.get(key)
+    if runner is None:
+        runner = ServoRunner(scenario)
+        _RUNNERS[key] = runner
+        if len(_RUNNERS) > MAX_RUNNERS:
+            _RUNNERS.popitem(last=False)
+    _RUNNERS.move_to_end(key)
+    return runner
 
 
-def hermite_state(t: np.ndarray, state: np.ndarray, V_C: np.ndarray, time_s: float
-                  ) -> np.ndarray:
-    """The free camera's state [q_WC; p_WC] at ``time_s``: ``hermite`` on the bracketing
-    step, with the rates of the logged twist at its two ends."""
-    k = step_of(t, time_s)
-    rows = slice(k - 1, k + 1)
-    rates = np.array([camera_state_rate(x, v) for x, v in zip(state[rows], V_C[rows],
-                                                                strict=True)])
-    return hermite(t[rows], state[rows], rates, time_s)
+def run(*, scenario: Scenario) -> RunResult:
+    """Simulate one scenario to its termination and compute its metrics.
+
+    Raises:
+        ConfigError: if the scenario is invalid, or no loop can be built for it (nothing is
+            simulated).
+    """
+    scenario.validate()
+    return runner_for(scenario)._run(scenario)
 
 
-def _advance(simulator: Simulator, loop: ServoLoop, termination: _Termination,
+def _advance(simulator: Simulator, loop: ServoLoop, start: Start, termination: Termination,
              horizon_s: float) -> None:
     """Initialize and advance to the horizon, turning every way a run can end into a reason.
 
     The monitor checks each step's end; the initial state is checked before the first step
     (a task may start with a point behind the camera or outside the image).
     """
-    if loop.start_failure is not None:
-        termination.reason, termination.message = "unreachable", loop.start_failure
+    if start.failure is not None:
+        termination.reason, termination.message = "unreachable", start.failure
         return
     status = termination(simulator.get_context())
     if status.severity() == EventStatus.Severity.kReachedTermination:
@@ -212,7 +196,8 @@ def _advance(simulator: Simulator, loop: ServoLoop, termination: _Termination,
         termination.reason, termination.message = "diverged", f"integrator failed: {first_line}"
 
 
-def _trajectories(loop: ServoLoop, root_context) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def _trajectories(loop: ServoLoop, start: Start, root_context
+                  ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Sample times and logged signals; the initial sample alone if nothing was logged."""
     logs = {name: log.FindLog(root_context) for name, log in loop.loggers.items()}
     count = min(log.num_samples() for log in logs.values())
@@ -221,36 +206,22 @@ def _trajectories(loop: ServoLoop, root_context) -> tuple[np.ndarray, dict[str, 
                 {name: log.data()[:, :count].T for name, log in logs.items()})
     # The run ended before its first step: record the initial state (no twist was computed).
     signals = {
-        "state": pose_state(loop.X_WC_initial),
+        "state": pose_state(start.X_WC_initial),
         "image_points": np.full(len(loop.s_star), np.nan),
         "V_C": np.full(6, np.nan),
     }
     if loop.arm is not None:
         n = loop.arm.model.num_joints
-        q = loop.arm.q_initial if loop.arm.q_initial is not None else np.full(n, np.nan)
+        q = start.q_initial if start.q_initial is not None else np.full(n, np.nan)
         signals |= {"joint_positions": np.asarray(q, float),
                     "joint_velocities": np.full(n, np.nan)}
     return np.array([root_context.get_time()]), {k: v[None, :] for k, v in signals.items()}
 
 
-def run(*, scenario: Scenario) -> RunResult:
-    """Simulate one scenario to its termination and compute its metrics.
-
-    Raises:
-        ConfigError: if the scenario is invalid (nothing is simulated).
-    """
-    scenario.validate()
-    wall_start = time.perf_counter()
-    loop = make_diagram(scenario=scenario)
-    simulator = Simulator(loop.diagram)
-    ApplySimulatorConfig(scenario.simulator_config, simulator)
-    termination = _Termination(loop, scenario)
-    simulator.set_monitor(termination)
-    integrator = simulator.get_mutable_integrator()
-    _advance(simulator, loop, termination, scenario.horizon_s)
-    wall_time_s = time.perf_counter() - wall_start
-
-    t, logs = _trajectories(loop, simulator.get_context())
+def _result(scenario: Scenario, loop: ServoLoop, start: Start, termination: Termination,
+            root_context, steps: int, evaluations: int, wall_time_s: float) -> RunResult:
+    """The run's trajectories from its logs, and its metrics."""
+    t, logs = _trajectories(loop, start, root_context)
     state = logs["state"]
     q_WC = state[:, :4] / np.linalg.norm(state[:, :4], axis=1, keepdims=True)
     p_WC = state[:, 4:7]
@@ -299,8 +270,9 @@ def run(*, scenario: Scenario) -> RunResult:
             f"t = {run_metrics.time_to_convergence_s:.4f} s"
         )
     found_arm_metrics = None
-    if loop.arm is not None and loop.arm.q_initial is not None:
-        found_arm_metrics = _arm_metrics(loop, scenario, t, logs)
+    if loop.arm is not None and start.q_initial is not None:
+        found_arm_metrics = arm_run_metrics(loop.arm.model, scenario.arm.limit_reached_margin,
+                                            t, logs)
         crossed_at = found_arm_metrics.joint_limit_time_s
         if termination.reason == "joint_limit" and crossed_at is not None:
             joint = loop.arm.model.joint_names[found_arm_metrics.limiting_joint - 1]
@@ -318,44 +290,11 @@ def run(*, scenario: Scenario) -> RunResult:
         V_C=logs["V_C"],
         s_star=s_star,
         p_WD=p_WD,
-        integrator_steps=integrator.get_num_steps_taken(),
-        derivative_evaluations=integrator.get_num_derivative_evaluations(),
+        integrator_steps=steps,
+        derivative_evaluations=evaluations,
         wall_time_s=wall_time_s,
         arm_metrics=found_arm_metrics,
         joint_positions=logs.get("joint_positions"),
         joint_velocities=logs.get("joint_velocities"),
-    )
-
-
-def _arm_metrics(loop: ServoLoop, scenario: Scenario, t: np.ndarray,
-                 logs: dict[str, np.ndarray]) -> arm_metrics.ArmMetrics:
-    """The arm's metrics from its logged joint trajectories (issue 8)."""
-    model = loop.arm.model
-    q, q_dot, V_C = logs["joint_positions"], logs["joint_velocities"], logs["V_C"]
-    margins = arm_metrics.joint_limit_margins(q, model.position_lower, model.position_upper)
-    k, joint = np.unravel_index(int(np.argmin(margins)), margins.shape)
-    reached_at = scenario.arm.limit_reached_margin
-    jacobians = np.array([model.camera_jacobian(row) for row in q])
-    moved = np.all(np.isfinite(q_dot), axis=1)  # the initial-only record has no q̇
-
-    def margin_at(time_s: float) -> float:
-        q_t = hermite(t, q, q_dot, time_s)
-        return float(np.min(arm_metrics.joint_limit_margins(
-            q_t, model.position_lower, model.position_upper)))
-
-    linear, angular = (arm_metrics.tracking_errors(jacobians[moved], q_dot[moved], V_C[moved])
-                       if moved.any() else (np.zeros(1), np.zeros(1)))
-    return arm_metrics.ArmMetrics(
-        min_joint_limit_margin=float(margins[k, joint]),
-        limiting_joint=int(joint) + 1,
-        joint_limit_reached=bool(margins[k, joint] < reached_at),
-        joint_limit_time_s=(metrics.first_crossing_time(
-            t, np.min(margins, axis=1), reached_at, margin_at) if moved.any()
-            else (float(t[0]) if margins[k, joint] < reached_at else None)),
-        min_manipulability=arm_metrics.min_manipulability(jacobians),
-        joint_path_length_rad=arm_metrics.joint_path_length(q),
-        max_joint_speed_fraction=(arm_metrics.max_speed_fraction(
-            q_dot[moved], model.velocity_upper) if moved.any() else 0.0),
-        max_tracking_error_linear_mps=float(np.max(linear)),
-        max_tracking_error_angular_radps=float(np.max(angular)),
+        arm_model=None if loop.arm is None else loop.arm.model,
     )

@@ -4,6 +4,7 @@ import pytest
 
 from drake_vs import ConfigError, Scenario, load_scenario, run_task
 from drake_vs.config import scenario_with
+from drake_vs.diagram import check_buildable
 
 YAML = """
 method: pbvs
@@ -87,8 +88,24 @@ def test_missing_file_is_a_config_error(tmp_path):
     ],
 )
 def test_invalid_scenarios_are_rejected(overrides, message):
-    with pytest.raises(ConfigError, match=message):
-        scenario_with(**overrides).validate()
+    """Each is refused by its field checks or, for what needs the built law, where the loop
+    is built; run_task refuses it with the same message before simulating."""
+    with pytest.raises(ConfigError, match=message) as checked:
+        scenario = scenario_with(**overrides)
+        scenario.validate()
+        check_buildable(scenario)
+    with pytest.raises(ConfigError) as ran:
+        run_task(**({"method": "pbvs", "task": "general-motion", "amount": 10.0} | overrides))
+    assert str(ran.value) == str(checked.value)
+
+
+@pytest.mark.parametrize("how", ["yaml", "python"])
+def test_a_renamed_field_names_its_new_spelling(how):
+    with pytest.raises(ConfigError, match="initial_pose_D was renamed X_DC_initial"):
+        if how == "yaml":
+            load_scenario(data="{initial_pose_D: {translation: [0, 0, 0.1]}}")
+        else:
+            scenario_with(initial_pose_D=None)
 
 
 def test_unknown_override_names_the_valid_ones():

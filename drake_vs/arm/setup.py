@@ -1,4 +1,5 @@
-"""Placing the arm for a scenario: its base, its goal and its initial configuration."""
+"""Placing the arm for a servo loop: its base and goal configuration, and each run's
+initial configuration."""
 
 from __future__ import annotations
 
@@ -19,15 +20,34 @@ class ArmSetupError(ValueError):
 
 
 @dc.dataclass
-class ArmSetup:
-    """The arm of one run: its model (base placed), goal and initial configurations."""
+class ArmPlacement:
+    """The arm of a servo loop: its model with the base placed for the goal, and the goal
+    configuration. Placed once per loop; each run finds its own initial configuration."""
 
     model: ArmModel
     q_goal: np.ndarray
-    # None when the initial camera pose cannot be reached within the limits; then
-    # ``start_failure`` says why.
-    q_initial: np.ndarray | None
-    start_failure: str | None = None
+    config: ArmConfig
+
+    def initial_configuration(self, X_WC_initial: RigidTransform
+                              ) -> tuple[np.ndarray | None, str | None]:
+        """(q_initial, None) that puts the camera at ``X_WC_initial`` within the limits, or
+        (None, why not): the configured initial joints, else inverse kinematics from the
+        goal configuration (which keeps the arm's branch)."""
+        model, config = self.model, self.config
+        if config.initial_joint_positions_deg is not None:
+            q_initial = np.radians(np.asarray(config.initial_joint_positions_deg, dtype=float))
+            problem = outside_limits(model, q_initial)
+            if problem is not None:
+                return None, f"the initial configuration: {problem}"
+            return q_initial, None
+        solution = solve_ik(model, X_WC_initial, self.q_goal)
+        if solution.q is None:
+            why = ("only outside the joint limits" if solution.position_error_m < 1e-6
+                   and solution.rotation_error_rad < 1e-6 else
+                   f"inverse kinematics stopped {solution.position_error_m:.3g} m, "
+                   f"{math.degrees(solution.rotation_error_rad):.3g}° from it")
+            return None, f"the arm cannot reach the initial camera pose ({why})"
+        return solution.q, None
 
 
 def _model(config: ArmConfig) -> ArmModel:
@@ -67,9 +87,8 @@ def outside_limits(model: ArmModel, q: np.ndarray) -> str | None:
     return None
 
 
-def make_arm_setup(config: ArmConfig, *, X_WD: RigidTransform,
-                   X_WC_initial: RigidTransform) -> ArmSetup:
-    """The arm placed for a run whose goal is X_WD and whose camera starts at X_WC_initial.
+def place_arm(config: ArmConfig, *, X_WD: RigidTransform) -> ArmPlacement:
+    """The arm placed for a loop whose goal is X_WD.
 
     Raises:
         ArmSetupError: for a model that does not load, a goal configuration outside the
@@ -91,18 +110,4 @@ def make_arm_setup(config: ArmConfig, *, X_WD: RigidTransform,
     problem = outside_limits(model, q_goal)
     if problem is not None:
         raise ArmSetupError(f"arm: the goal configuration is not allowed: {problem}")
-    if config.initial_joint_positions_deg is not None:
-        q_initial = np.radians(np.asarray(config.initial_joint_positions_deg, dtype=float))
-        problem = outside_limits(model, q_initial)
-        if problem is not None:
-            return ArmSetup(model, q_goal, None, f"the initial configuration: {problem}")
-        return ArmSetup(model, q_goal, q_initial)
-    solution = solve_ik(model, X_WC_initial, q_goal)
-    if solution.q is None:
-        why = ("only outside the joint limits" if solution.position_error_m < 1e-6
-               and solution.rotation_error_rad < 1e-6 else
-               f"inverse kinematics stopped {solution.position_error_m:.3g} m, "
-               f"{math.degrees(solution.rotation_error_rad):.3g}° from it")
-        return ArmSetup(model, q_goal, None,
-                        f"the arm cannot reach the initial camera pose ({why})")
-    return ArmSetup(model, q_goal, solution.q)
+    return ArmPlacement(model, q_goal, config)

@@ -26,9 +26,10 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import RigidBody
 
 from drake_vs.arm.model import ArmModel
-from drake_vs.diagram import X_WO, arm_setup_for
+from drake_vs.dense_output import step_of
+from drake_vs.diagram import X_WO
 from drake_vs.files import write_text_atomically
-from drake_vs.simulate import RunResult, step_of
+from drake_vs.simulate import RunResult
 
 COLOURS = {"pbvs": (0.12, 0.47, 0.71), "shortest-path": (0.84, 0.15, 0.16),
            "hybrid": (1.0, 0.5, 0.05), "deguchi": (0.17, 0.63, 0.17),
@@ -164,7 +165,7 @@ def _pose_error(X_WC: RigidTransform, p_WC: np.ndarray, q_WC: np.ndarray) -> flo
 
 def _draw_arm(meshcat: Meshcat, root: str, result: RunResult, rgb) -> _ArmDrawing:
     """The arm's static geometry under ``root``/arm; checked against the logged camera."""
-    drawing = _ArmDrawing.of(arm_setup_for(result.scenario).model)
+    drawing = _ArmDrawing.of(result.arm_model)
     for k, q in enumerate(result.joint_positions):
         error = _pose_error(drawing.model.X_WC(q), result.p_WC[k], result.q_WC[k])
         if not error <= ARM_CAMERA_TOLERANCE:

@@ -11,6 +11,7 @@ import drake_vs
 import drake_vs.cli
 from drake_vs import ConfigError
 from drake_vs.config import scenario_with
+from drake_vs.diagram import check_buildable
 
 METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
 GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]  # ArmConfig's default goal
@@ -23,9 +24,12 @@ def scenario(**arm):
 
 
 def config_error(**arm) -> str:
-    """The message of the ConfigError that both Scenario.validate() and run_task raise."""
+    """The message of the ConfigError that both checking the scenario (its fields, then what
+    building its loop needs) and run_task raise."""
     with pytest.raises(ConfigError) as from_validate:
-        scenario(**arm).validate()
+        checked = scenario(**arm)
+        checked.validate()
+        check_buildable(checked)
     with pytest.raises(ConfigError) as from_run:
         drake_vs.run_task(METHOD, TASK, AMOUNT, arm=arm)
     message = str(from_validate.value)

@@ -1,0 +1,51 @@
+"""An arm run's metrics from its logs (joint-limit margins, manipulability, tracking)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drake_vs import metrics
+from drake_vs.arm.metrics import (
+    ArmMetrics,
+    joint_limit_margins,
+    joint_path_length,
+    max_speed_fraction,
+    min_manipulability,
+    tracking_errors,
+)
+from drake_vs.arm.model import ArmModel
+from drake_vs.dense_output import hermite
+
+
+def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,
+                    logs: dict[str, np.ndarray]) -> ArmMetrics:
+    """The arm's metrics from its logged joint trajectories: ``joint_positions``,
+    ``joint_velocities`` and ``V_C``, one row per step at times ``t``."""
+    q, q_dot, V_C = logs["joint_positions"], logs["joint_velocities"], logs["V_C"]
+    margins = joint_limit_margins(q, model.position_lower, model.position_upper)
+    k, joint = np.unravel_index(int(np.argmin(margins)), margins.shape)
+    reached_at = limit_reached_margin
+    jacobians = np.array([model.camera_jacobian(row) for row in q])
+    moved = np.all(np.isfinite(q_dot), axis=1)  # the initial-only record has no q̇
+
+    def margin_at(time_s: float) -> float:
+        q_t = hermite(t, q, q_dot, time_s)
+        return float(np.min(joint_limit_margins(
+            q_t, model.position_lower, model.position_upper)))
+
+    linear, angular = (tracking_errors(jacobians[moved], q_dot[moved], V_C[moved])
+                       if moved.any() else (np.zeros(1), np.zeros(1)))
+    return ArmMetrics(
+        min_joint_limit_margin=float(margins[k, joint]),
+        limiting_joint=int(joint) + 1,
+        joint_limit_reached=bool(margins[k, joint] < reached_at),
+        joint_limit_time_s=(metrics.first_crossing_time(
+            t, np.min(margins, axis=1), reached_at, margin_at) if moved.any()
+            else (float(t[0]) if margins[k, joint] < reached_at else None)),
+        min_manipulability=min_manipulability(jacobians),
+        joint_path_length_rad=joint_path_length(q),
+        max_joint_speed_fraction=(max_speed_fraction(
+            q_dot[moved], model.velocity_upper) if moved.any() else 0.0),
+        max_tracking_error_linear_mps=float(np.max(linear)),
+        max_tracking_error_angular_radps=float(np.max(angular)),
+    )

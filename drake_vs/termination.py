@@ -1,0 +1,87 @@
+"""How a run ends: the per-step monitor of the termination reasons (Gans et al. 2003's
+benchmark, with this project's additions), checked on the true camera state."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import EventStatus
+
+from drake_vs import metrics
+from drake_vs.arm.setup import outside_limits
+from drake_vs.camera import PinholeCamera
+from drake_vs.config import Scenario
+from drake_vs.diagram import X_WO, ServoLoop
+from drake_vs.geometry import rotation_from_quaternion
+from drake_vs.projection import project
+
+
+def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
+    R_WC = rotation_from_quaternion(state[:4])
+    p_CP = (p_WP - state[4:7]) @ R_WC
+    return project(camera, p_CP).ravel(), p_CP[:, 2]
+
+
+class Termination:
+    """The per-step monitor: checks SPEC §5's termination reasons at each step's end, on the
+    true camera state (never on a noisy or sampled measurement)."""
+
+    def __init__(self, loop: ServoLoop, scenario: Scenario) -> None:
+        self._state_port = loop.kinematics.GetOutputPort(loop.camera_state_port)
+        self._arm = loop.arm
+        # Joint limits end a run only under an unconstrained mapping (DLS); differential IK
+        # keeps q within them up to the integrator's error.
+        self._q_port = (loop.kinematics.GetOutputPort("joint_positions")
+                        if loop.arm is not None and scenario.arm.mapping == "dls" else None)
+        self._kinematics = loop.kinematics
+        self._diagram = loop.diagram
+        self._s_star = loop.s_star
+        self._finite_image = not scenario.infinite_image_plane()
+        self._stop_at_convergence = scenario.stop_at_convergence
+        self._convergence_px = scenario.convergence_px
+        self._camera = scenario.camera
+        self._p_WP = X_WO.multiply(scenario.target.p_OP.T).T
+        self._p_WO = X_WO.translation()
+        self._max_distance = scenario.divergence_factor * np.linalg.norm(
+            loop.X_WD.translation() - self._p_WO
+        )
+        self.reason = "horizon"
+        self.message = f"reached the horizon of {scenario.horizon_s:g} s"
+
+    def check(self, state: np.ndarray, t: float, q: np.ndarray | None = None
+              ) -> tuple[str, str] | None:
+        """The termination reason and message for a camera state (and the arm's joint
+        positions q) at time t, if any."""
+        if not np.all(np.isfinite(state)):
+            return "diverged", f"the camera state became non-finite at t = {t:.4g} s"
+        if q is not None:
+            problem = outside_limits(self._arm.model, q)
+            if problem is not None:
+                return "joint_limit", f"{problem} at t = {t:.4g} s"
+        distance = np.linalg.norm(state[4:7] - self._p_WO)
+        if distance > self._max_distance:
+            return "diverged", f"the camera is {distance:.3g} m from the target at t = {t:.4g} s"
+        image_points, depths = ideal_image(state, self._camera, self._p_WP)
+        if np.min(depths) <= 0.0:
+            i = int(np.argmin(depths))
+            return ("point_behind_camera",
+                    f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s")
+        if self._finite_image and not self._camera.inside_image(image_points.reshape(-1, 2)):
+            return "features_left_image", f"a feature left the image at t = {t:.4g} s"
+        if self._stop_at_convergence and (
+            metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
+            < self._convergence_px
+        ):
+            return "converged", f"converged by the step ending at t = {t:.4g} s"
+        return None
+
+    def __call__(self, root_context) -> EventStatus:
+        context = self._kinematics.GetMyContextFromRoot(root_context)
+        state = self._state_port.Eval(context)
+        q = self._q_port.Eval(context) if self._q_port is not None else None
+        found = self.check(state, root_context.get_time(), q)
+        if found is None:
+            return EventStatus.Succeeded()
+        self.reason, self.message = found
+        return EventStatus.ReachedTermination(self._diagram, self.message)
