@@ -1,19 +1,19 @@
-"""The arm study's figure and its section of the benchmark report (issue 8)."""
+"""The arm study's figure and its section of the benchmark report: the paper's claim that
+the shortest-path law avoids the joint limits an eye-in-hand arm reaches under image-based
+and partitioned laws (Kyrki et al. 2004, abstract and Secs. I and VII)."""
 
 import math
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patches import Patch
 
-from drake_vs.presentation.figures import NAMES, STYLES, save_figure
+from drake_vs.presentation.style import law_colour, law_name, save_figure
 from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 
-SETS = (("sweep", "task sweeps"), ("random", "random poses"))
+# The arm study's two sets of starts: (set, its label, the hatch of its bars).
+SETS = (("sweep", "task sweeps", ""), ("random", "random poses", "//"))
 # The laws the paper says drive the camera on complex Cartesian paths (its Secs. I, VII),
 # and the one it says avoids the limits in most cases.
 COMPLEX_PATH_LAWS = ("ibvs", "partitioned")
@@ -28,31 +28,26 @@ def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:
                                                         layout="constrained")
     x = np.arange(len(methods))
     width = 0.38
-    for offset, (set_name, label) in zip((-width / 2, width / 2), SETS, strict=True):
+    for offset, (set_name, label, hatch) in zip((-width / 2, width / 2), SETS, strict=True):
         summaries = summarise_limits(rows, methods, set_name)
         values = np.array([s.fraction for s in summaries])
         low = np.clip(values - np.array([s.interval[0] for s in summaries]), 0, None)
         high = np.clip(np.array([s.interval[1] for s in summaries]) - values, 0, None)
         fractions.bar(x + offset, np.nan_to_num(values), width, yerr=[low, high], capsize=3,
-                      label=label, hatch="" if set_name == "sweep" else "//",
-                      color=[STYLES.get(m, ("gray",))[0] for m in methods],
+                      label=label, hatch=hatch, color=[law_colour(m) for m in methods],
                       edgecolor="black", linewidth=0.5)
-    fractions.set_xticks(x, [NAMES.get(m, m) for m in methods], rotation=30, ha="right",
+    fractions.set_xticks(x, [law_name(m) for m in methods], rotation=30, ha="right",
                          fontsize=8)
     fractions.set_ylabel("runs that reached a joint limit")
     fractions.set_ylim(0, 1)
-    from matplotlib.patches import Patch
-
     fractions.legend(handles=[Patch(facecolor="white", edgecolor="black", hatch=hatch,
-                                    label=label)
-                              for hatch, (_, label) in zip(("", "//"), SETS, strict=True)],
-                     fontsize=8)
+                                    label=label) for _, label, hatch in SETS], fontsize=8)
     fractions.set_title("fraction of reachable starts (95 % interval)", fontsize=10)
 
     data = [[r["min_joint_limit_margin"] for r in rows if r["method"] == m
              and r["min_joint_limit_margin"] is not None] for m in methods]
     margins.boxplot([d if d else [np.nan] for d in data], showfliers=False)
-    margins.set_xticks(x + 1, [NAMES.get(m, m) for m in methods], rotation=30, ha="right",
+    margins.set_xticks(x + 1, [law_name(m) for m in methods], rotation=30, ha="right",
                        fontsize=8)
     margins.axhline(0.0, color="black", linewidth=0.8)
     margins.set_ylabel("smallest joint-limit margin (fraction of range)")
@@ -66,7 +61,7 @@ def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:
         if heights.any():
             joints.bar(x, heights, bottom=bottom, label=f"joint {joint}")
             bottom += heights
-    joints.set_xticks(x, [NAMES.get(m, m) for m in methods], rotation=30, ha="right",
+    joints.set_xticks(x, [law_name(m) for m in methods], rotation=30, ha="right",
                       fontsize=8)
     joints.set_ylabel("runs")
     joints.set_title("the joint whose limit was reached", fontsize=10)
@@ -83,22 +78,29 @@ def _percent(summary: LimitSummary) -> str:
 
 
 def claim_verdict(rows: list[dict], methods: list[str]) -> tuple[str, str, str]:
-    """(measured, agrees, why not) for the paper's claim, computed from the runs."""
-    overall = {s.method: s for s in summarise_limits(rows, methods)}
-    if SHORTEST_PATH_LAW not in overall or not any(m in overall for m in COMPLEX_PATH_LAWS):
+    """(measured, agrees, why not) for the paper's claim, computed from the runs.
+
+    It agrees when the shortest-path law reaches a limit in fewer than half of its reachable
+    runs ("in most cases" it avoids them) and its 95 % interval lies wholly below that of
+    every complex-path law in ``methods``.
+    """
+    by_law = {s.method: s for s in summarise_limits(rows, methods)}
+    if SHORTEST_PATH_LAW not in by_law or not any(m in by_law for m in COMPLEX_PATH_LAWS):
         return "the study lacks the laws to compare", "—", ""
-    shortest = overall[SHORTEST_PATH_LAW]
-    others = [overall[m] for m in COMPLEX_PATH_LAWS if m in overall]
-    measured = f"shortest path {shortest.fraction:.0%} of reachable runs; " + "; ".join(
-        f"{NAMES.get(o.method, o.method)} {o.fraction:.0%}" for o in others)
-    mostly = shortest.fraction < 0.5
-    fewer = all(shortest.interval[1] < o.interval[0] for o in others)
+    shortest = by_law[SHORTEST_PATH_LAW]
+    complex_path = [by_law[m] for m in COMPLEX_PATH_LAWS if m in by_law and by_law[m].reachable]
+    if not shortest.reachable or not complex_path:
+        return "no reachable start to compare on", "—", ""
+    measured = f"{law_name(SHORTEST_PATH_LAW)} {shortest.fraction:.0%} of reachable runs; " + (
+        "; ".join(f"{law_name(o.method)} {o.fraction:.0%}" for o in complex_path))
+    avoids_mostly = shortest.fraction < 0.5
+    fewer_than_complex = all(shortest.interval[1] < o.interval[0] for o in complex_path)
     why = []
-    if not mostly:
+    if not avoids_mostly:
         why.append("the shortest-path law reaches a limit in half of the runs or more")
-    if not fewer:
+    if not fewer_than_complex:
         why.append("its 95 % interval overlaps that of a complex-path law")
-    return measured, "yes" if mostly and fewer else "no", "; ".join(why)
+    return measured, "yes" if avoids_mostly and fewer_than_complex else "no", "; ".join(why)
 
 
 def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figure: str,
@@ -147,7 +149,7 @@ def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figur
                   else f"{summary.median_min_margin:.3f}")
         joints = ", ".join(f"{j}: {n}" for j, n in summary.limiting_joints.items()) or "—"
         lines.append(
-            f"| {NAMES.get(method, method)} | {_percent(sweeps[method])} | "
+            f"| {law_name(method)} | {_percent(sweeps[method])} | "
             f"{_percent(randoms[method])} | {summary.converged}/{summary.reachable} | "
             f"{summary.runs - summary.reachable} | {margin} | {median_path} | {joints} |")
     lines += ["", f"![joint limits](figures/{figure})", ""]

@@ -1,17 +1,12 @@
 """Figures of a study, laid out like the paper's Figs. 2–7 (matplotlib, PNG and SVG)."""
 
-import io
 from pathlib import Path
-
-import matplotlib
-
-matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs.camera import PinholeCamera
-from drake_vs.files import write_bytes_atomically
+from drake_vs.presentation.style import law_colour, law_marker, law_name, save_figure
 from drake_vs.tasks import TASKS
 
 # The paper's figure number of each task, and the metrics it plots.
@@ -29,14 +24,6 @@ LABELS = {
     "max_camera_excursion_m": "max. camera translation (m)",
     "max_camera_rotation_deg": "max. camera rotation (deg)",
 }
-STYLES = {
-    "pbvs": ("tab:blue", "o"), "shortest-path": ("tab:red", "s"), "deguchi": ("tab:green", "^"),
-    "hybrid": ("tab:orange", "x"), "ibvs": ("tab:purple", "v"), "2.5d": ("tab:brown", "D"),
-    "partitioned": ("tab:gray", "P"),
-}
-NAMES = {"pbvs": "PBVS", "shortest-path": "shortest path (Kyrki et al.)",
-         "deguchi": "Deguchi", "hybrid": "hybrid (Kyrki et al.)", "ibvs": "IBVS",
-         "2.5d": "2.5-D", "partitioned": "partitioned"}
 
 
 def series(rows: list[dict], task: str, method: str, column: str
@@ -47,20 +34,6 @@ def series(rows: list[dict], task: str, method: str, column: str
     amounts = np.array([float(r["amount"]) for r in selected])
     values = np.array([np.nan if r[column] is None else float(r[column]) for r in selected])
     return amounts, values
-
-
-def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
-    """Write ``stem``.png and ``stem``.svg atomically, close the figure; the two paths."""
-    paths = []
-    for suffix in (".png", ".svg"):
-        buffer = io.BytesIO()
-        figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches="tight",
-                       metadata={"Date": None} if suffix == ".svg" else None)
-        path = Path(stem).with_suffix(suffix)
-        write_bytes_atomically(path, buffer.getvalue())
-        paths.append(path)
-    plt.close(figure)
-    return paths
 
 
 def task_figure(rows: list[dict], task: str, methods: list[str], stem: Path) -> list[Path]:
@@ -74,10 +47,10 @@ def task_figure(rows: list[dict], task: str, methods: list[str], stem: Path) -> 
                                 squeeze=False, layout="constrained")
     for axis, column in zip(axes[0], columns, strict=True):
         for method in methods:
-            color, marker = STYLES.get(method, ("black", "."))
+            color = law_colour(method)
             amounts, values = series(rows, task, method, column)
-            axis.plot(amounts, values, marker=marker, markersize=3.5, color=color,
-                      label=NAMES.get(method, method))
+            axis.plot(amounts, values, marker=law_marker(method), markersize=3.5, color=color,
+                      label=law_name(method))
             if column == "time_to_convergence_s":
                 never = amounts[np.isnan(values)]
                 axis.plot(never, np.zeros_like(never), linestyle="none", marker="x",
@@ -102,8 +75,7 @@ def trajectory_figure(trajectories: dict[str, dict[str, np.ndarray]], methods: l
         uv = data["image_points"].reshape(len(data["t"]), -1, 2)
         goal = data["s_star"].reshape(-1, 2)
         for i in range(uv.shape[1]):
-            axis.plot(uv[:, i, 0], uv[:, i, 1], color=STYLES.get(method, ("black", "."))[0],
-                      linewidth=1.0)
+            axis.plot(uv[:, i, 0], uv[:, i, 1], color=law_colour(method), linewidth=1.0)
         axis.plot(uv[0, :, 0], uv[0, :, 1], "ko", markersize=4, label="start")
         axis.plot(goal[:, 0], goal[:, 1], "k*", markersize=7, label="goal")
         axis.add_patch(plt.Rectangle((0, 0), width, height, fill=False, color="black",
@@ -113,7 +85,7 @@ def trajectory_figure(trajectories: dict[str, dict[str, np.ndarray]], methods: l
         axis.set_xlim(low, high)
         axis.set_ylim(high, low)  # image v grows downward
         axis.set_aspect("equal")
-        axis.set_title(NAMES.get(method, method), fontsize=9)
+        axis.set_title(law_name(method), fontsize=9)
         axis.set_xlabel("u (px)")
         axis.set_ylabel("v (px)")
     axes[0][0].legend(fontsize=7, loc="upper right")

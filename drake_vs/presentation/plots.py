@@ -1,12 +1,8 @@
-"""Plots of one run, from the logs it keeps (issue 7), in the manner of Corke's toolbox
+"""Plots of one run, from the logs it keeps, in the manner of Corke's Machine Vision Toolbox
 (plot_p, plot_vel, plot_pose, plot_error, plot_jcond). Each returns its matplotlib Figure and
 never shows it."""
 
 from pathlib import Path
-
-import matplotlib
-
-matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -17,6 +13,7 @@ from drake_vs.geometry import (
     rotations_from_quaternions,
     stacked_interaction_matrix,
 )
+from drake_vs.presentation.style import save_figure
 from drake_vs.projection import points_in_cameras
 from drake_vs.simulate import RunResult
 
@@ -186,8 +183,6 @@ def _figure(axis):
 
 def write_plots(result: RunResult, folder: Path) -> list[Path]:
     """Every plot of the run as PNG and SVG in ``folder`` (atomic writes); the paths."""
-    from drake_vs.presentation.figures import save_figure
-
     paths = []
     for name, function in PLOTS.items():
         paths += save_figure(function(result), Path(folder) / name, dpi=110)

@@ -10,7 +10,8 @@ import math
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
 
-from drake_vs.presentation.figures import NAMES, series
+from drake_vs.presentation.figures import series
+from drake_vs.presentation.style import law_name
 from drake_vs.studies.benchmark import Study
 
 PAPER = ("pbvs", "shortest-path", "deguchi")
@@ -108,7 +109,7 @@ def y_axis_rotation(rows: list[dict]) -> list[Finding]:
     linear = min(r_squared.values()) > 0.98
     findings.append(Finding(
         "4", "Time to convergence is roughly linear in the angle.",
-        "R² of a straight-line fit: " + ", ".join(f"{NAMES[m]} {v:.3f}"
+        "R² of a straight-line fit: " + ", ".join(f"{law_name(m)} {v:.3f}"
                                                   for m, v in r_squared.items()),
         "yes" if linear else "partly",
         "" if linear else
@@ -159,7 +160,8 @@ def feature_plane_rotation(rows: list[dict]) -> list[Finding]:
     fastest = max(last, key=lambda m: last[m]) == "pbvs"
     findings.append(Finding(
         "5", "PBVS's time to convergence grows fastest.",
-        "at the largest angle: " + ", ".join(f"{NAMES[m]} {_fmt(v)} s" for m, v in last.items()),
+        "at the largest angle: " + ", ".join(f"{law_name(m)} {_fmt(v)} s"
+                                             for m, v in last.items()),
         _verdict(fastest)))
     paper_onsets = {"pbvs": 30.0, "shortest-path": 45.0, "deguchi": 55.0}
     onsets = {m: _onset(rows, task, m, threshold_px=10.0) for m in PAPER}
@@ -169,7 +171,7 @@ def feature_plane_rotation(rows: list[dict]) -> list[Finding]:
         "5", "The feature excursion starts to exceed its initial value at ≈ 30° (PBVS), 45° "
         "(shortest path), 55° (Deguchi).",
         "first angle where it exceeds the initial excursion by more than 10 px: "
-        + ", ".join(f"{NAMES[m]} {_fmt(v)}°" for m, v in onsets.items()),
+        + ", ".join(f"{law_name(m)} {_fmt(v)}°" for m, v in onsets.items()),
         "yes" if ordered and close else "partly" if ordered else "no",
         "" if ordered and close else
         "the order PBVS, then shortest path, then Deguchi holds at large angles (see the "
@@ -216,7 +218,7 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
             "7", "Image trajectories: shortest path and Deguchi are similar; PBVS shows the "
             "visibility problem.",
             "largest offset from the image centre: " + ", ".join(
-                f"{NAMES[m]} {v:.0f} px" for m, v in extent.items()),
+                f"{law_name(m)} {v:.0f} px" for m, v in extent.items()),
             _verdict(similar and worse)))
     return findings
 
@@ -256,7 +258,7 @@ def report_markdown(study: Study, rows: list[dict], found: list[Finding], *,
         "",
         "Kyrki, Kragic and Christensen (IROS 2004), on the tasks and metrics of Gans, "
         "Hutchinson and Corke (2003); SPEC §2's standard set-up unless overridden. Laws: "
-        + ", ".join(NAMES.get(m, m) for m in study.methods) + f". {len(rows)} runs in the "
+        + ", ".join(law_name(m) for m in study.methods) + f". {len(rows)} runs in the "
         f"table; {ran} simulated by this call (the rest came from the cache) in "
         f"{wall_time_s:.1f} s.",
         "",
@@ -278,7 +280,7 @@ def report_markdown(study: Study, rows: list[dict], found: list[Finding], *,
     for sweep in study.tasks:
         task = sweep.task
         lines += [f"### {task}", "",
-                  "| amount | " + " | ".join(NAMES.get(m, m) for m in study.methods) + " |",
+                  "| amount | " + " | ".join(law_name(m) for m in study.methods) + " |",
                   "|---" * (len(study.methods) + 1) + "|"]
         for amount in sweep.resolved_amounts():
             cells = []

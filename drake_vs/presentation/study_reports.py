@@ -1,5 +1,5 @@
 """``drake-vs study``: convergence-domain and robustness studies on Dask, with their tables,
-figures and reports (issue 6)."""
+figures and reports."""
 
 import dataclasses as dc
 import math
@@ -14,7 +14,7 @@ import numpy as np
 
 from drake_vs.config import ConfigError, layer_yaml
 from drake_vs.files import write_text_atomically
-from drake_vs.presentation.figures import NAMES, STYLES, save_figure
+from drake_vs.presentation.style import law_colour, law_name, save_figure
 from drake_vs.studies.benchmark import TABLE_COLUMNS, columns_csv
 from drake_vs.studies.domain import (
     OUTCOMES,
@@ -55,7 +55,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     """Success rates with 95 % intervals and failure reasons; distributions of time to
     convergence and path length ratio; success maps over rotation angle × distance."""
     summaries = summarise(rows, study.methods)
-    names = [NAMES.get(s.method, s.method) for s in summaries]
+    names = [law_name(s.method) for s in summaries]
     paths = []
     figure, (rates, reasons) = plt.subplots(1, 2, figsize=(11, 3.8), layout="constrained")
     x = np.arange(len(summaries))
@@ -63,7 +63,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     low = np.clip(values - np.array([s.interval[0] for s in summaries]), 0.0, None)
     high = np.clip(np.array([s.interval[1] for s in summaries]) - values, 0.0, None)
     rates.bar(x, values, yerr=[low, high], capsize=4,
-              color=[STYLES.get(s.method, ("gray",))[0] for s in summaries])
+              color=[law_colour(s.method) for s in summaries])
     rates.set_xticks(x, names, rotation=30, ha="right", fontsize=8)
     rates.set_ylabel("success rate (95 % interval)")
     rates.set_ylim(0, 1)
@@ -80,14 +80,14 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     figure, (times, ratios) = plt.subplots(1, 2, figsize=(11, 3.6), layout="constrained")
     for method in study.methods:
         converged = [r for r in rows if r["method"] == method and r["termination"] == "converged"]
-        color = STYLES.get(method, ("gray",))[0]
+        color = law_colour(method)
         t = [r["time_to_convergence_s"] for r in converged if r["time_to_convergence_s"]]
         ratio = [r["path_length_ratio"] for r in converged if r["path_length_ratio"]]
         if t:
-            times.hist(t, bins=30, histtype="step", color=color, label=NAMES.get(method))
+            times.hist(t, bins=30, histtype="step", color=color, label=law_name(method))
         if ratio:
             ratios.hist(np.minimum(ratio, 5.0), bins=np.linspace(1, 5, 41), histtype="step",
-                        color=color, label=NAMES.get(method))
+                        color=color, label=law_name(method))
     times.set_xlabel("time to convergence (s), converged runs")
     ratios.set_xlabel("path length ratio (clipped at 5), converged runs")
     for axis in (times, ratios):
@@ -108,7 +108,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
         fraction, _ = success_map(rows, method, rotation_edges, distance_edges)
         image = axis.pcolormesh(distance_edges, rotation_edges, fraction, vmin=0, vmax=1,
                                 cmap="viridis")
-        axis.set_title(NAMES.get(method, method), fontsize=9)
+        axis.set_title(law_name(method), fontsize=9)
         axis.set_xlabel("distance to target (m)")
         axis.set_ylabel("initial rotation (deg)")
     for axis in list(axes.flat)[len(study.methods):]:
@@ -129,7 +129,7 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
         f"the box {sampling.translation_min_m} … {sampling.translation_max_m} m, aimed at "
         f"the object origin, rolled by up to ±{sampling.max_roll_deg:g}° and tilted by up to "
         f"{sampling.max_tilt_deg:g}°; kept only with the whole target in view; seed "
-        f"{sampling.seed} (drake_vs/domain.py)." + (
+        f"{sampling.seed} (drake_vs/studies/domain.py)." + (
             " Pose-based laws on the true pose." if study.oracle_pose else ""), "",
         "| law | success | 95 % interval | time to convergence s (10/50/90 %) | path length "
         "ratio (10/50/90 %) | " + " | ".join(o.replace("_", " ") for o in OUTCOMES) + " |",
@@ -139,7 +139,7 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
         times = " / ".join(f"{v:.2f}" for v in s.time_quantiles)
         ratios = " / ".join(f"{v:.3f}" for v in s.path_ratio_quantiles)
         lines.append(
-            f"| {NAMES.get(s.method, s.method)} | {s.rate:.1%} | {s.interval[0]:.1%} – "
+            f"| {law_name(s.method)} | {s.rate:.1%} | {s.interval[0]:.1%} – "
             f"{s.interval[1]:.1%} | {times} | {ratios} | "
             + " | ".join(str(s.outcomes[o]) for o in OUTCOMES) + " |")
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
@@ -165,7 +165,7 @@ def robustness_figures(study: RobustnessStudy, rows: list[dict], folder: Path) -
                                 (axes[1], median, "median time to convergence (s)")):
         image = axis.imshow(values, aspect="auto", cmap="viridis")
         axis.set_xticks(range(len(study.methods)),
-                        [NAMES.get(m, m) for m in study.methods], rotation=30, ha="right",
+                        [law_name(m) for m in study.methods], rotation=30, ha="right",
                         fontsize=8)
         axis.set_yticks(range(len(labels)), labels, fontsize=8)
         axis.set_title(title, fontsize=10)
@@ -183,7 +183,7 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
              f"{len(study.conditions)} camera conditions × {starts} starting poses (the "
              f"benchmark's tasks) × {len(study.methods)} laws = {len(rows)} runs. Each cell: "
              "runs converged / runs, median time to convergence (s).", "",
-             "| condition | " + " | ".join(NAMES.get(m, m) for m in study.methods) + " |",
+             "| condition | " + " | ".join(law_name(m) for m in study.methods) + " |",
              "|---" * (len(study.methods) + 1) + "|"]
     for condition in study.conditions:
         cells = []

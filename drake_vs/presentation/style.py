@@ -1,0 +1,85 @@
+"""The one table of law names and colours, and the style every figure is written in.
+
+Every figure, report and replay names and colours a law from ``LAWS``: its name as the
+reports print it, its colour (matplotlib's Tableau palette, as hex, so the Meshcat replay
+shows the same colour as the figures) and its line marker. A law outside the table (one
+named by ``package.module:Name``) is shown under its method string, in black, with a dot.
+"""
+
+import dataclasses as dc
+import io
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+
+from drake_vs.files import write_bytes_atomically
+
+
+@dc.dataclass(frozen=True)
+class LawStyle:
+    """How a law is shown."""
+
+    name: str  # in legends, titles and report tables
+    colour: str  # "#rrggbb"
+    marker: str  # matplotlib marker of its points in the sweep figures
+
+
+LAWS = {
+    "pbvs": LawStyle("PBVS", "#1f77b4", "o"),  # tab:blue
+    "shortest-path": LawStyle("shortest path (Kyrki et al.)", "#d62728", "s"),  # tab:red
+    "deguchi": LawStyle("Deguchi", "#2ca02c", "^"),  # tab:green
+    "hybrid": LawStyle("hybrid (Kyrki et al.)", "#ff7f0e", "x"),  # tab:orange
+    "ibvs": LawStyle("IBVS", "#9467bd", "v"),  # tab:purple
+    "2.5d": LawStyle("2.5-D", "#8c564b", "D"),  # tab:brown
+    "partitioned": LawStyle("partitioned", "#7f7f7f", "P"),  # tab:gray
+}
+OTHER_LAW_COLOUR = "#000000"
+OTHER_LAW_MARKER = "."
+
+# matplotlib settings for every figure written: SVG element ids from a fixed salt, so the
+# same figure is the same bytes on every run.
+FIGURE_RC = {"svg.hashsalt": "drake-vs"}
+
+
+def law_name(method: str) -> str:
+    """The law's name as figures and reports print it (the method string if not in LAWS)."""
+    return LAWS[method].name if method in LAWS else method
+
+
+def law_colour(method: str) -> str:
+    """The law's colour, "#rrggbb"."""
+    return LAWS[method].colour if method in LAWS else OTHER_LAW_COLOUR
+
+
+def law_marker(method: str) -> str:
+    """The law's marker in the sweep figures."""
+    return LAWS[method].marker if method in LAWS else OTHER_LAW_MARKER
+
+
+def law_rgb(method: str) -> tuple[float, float, float]:
+    """The law's colour as (red, green, blue) in [0, 1], for Meshcat's ``Rgba``."""
+    return hex_rgb(law_colour(method))
+
+
+def hex_rgb(colour: str) -> tuple[float, float, float]:
+    """"#rrggbb" as (red, green, blue) in [0, 1]."""
+    return tuple(int(colour[i:i + 2], 16) / 255 for i in (1, 3, 5))
+
+
+def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
+    """Write ``stem``.png and ``stem``.svg atomically, close the figure; the two paths."""
+    paths = []
+    with matplotlib.rc_context(FIGURE_RC):
+        for suffix in (".png", ".svg"):
+            buffer = io.BytesIO()
+            figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches="tight",
+                           metadata={"Date": None} if suffix == ".svg" else None)
+            path = Path(stem).with_suffix(suffix)
+            write_bytes_atomically(path, buffer.getvalue())
+            paths.append(path)
+    plt.close(figure)
+    return paths
