@@ -6,13 +6,12 @@ file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_type
 
 import dataclasses as dc
 import math
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from pydrake.common.schema import Transform
-from pydrake.common.yaml import yaml_dump, yaml_load_typed
+from pydrake.common.yaml import yaml_dump
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
@@ -23,6 +22,7 @@ from drake_vs.errors import ConfigError
 from drake_vs.estimation import check_target_for
 from drake_vs.methods import METHODS, check_methods
 from drake_vs.tasks import TASKS, check_task
+from drake_vs.yaml_layers import layer_yaml, renamed_field_error
 
 
 def default_simulator_config() -> SimulatorConfig:
@@ -224,47 +224,6 @@ class Scenario:
                 raise ConfigError(str(error)) from None
 
 
-# Fields that were renamed: old spelling → new. Either way in, the error names the new one.
-RENAMED_FIELDS = {"initial_pose_D": "X_DC_initial"}
-
-
-def _renamed_field_error(names: Iterable[str]) -> ConfigError | None:
-    """The error for the first renamed field among ``names``, if any."""
-    for name in names:
-        if name in RENAMED_FIELDS:
-            return ConfigError(f"{name} was renamed {RENAMED_FIELDS[name]}: write "
-                               f"{RENAMED_FIELDS[name]} (the same value)")
-    return None
-
-
-def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
-               texts: Iterable[str] = (), what: str = "configuration"):
-    """``defaults``, then a YAML file, then YAML texts, each through ``yaml_load_typed``.
-
-    Raises:
-        ConfigError: for a missing file, an unknown field, a wrong type or bad YAML (one
-            line, naming ``what``).
-    """
-    result = defaults
-    try:
-        if filename is not None:
-            if not Path(filename).is_file():
-                raise ConfigError(f"no such {what} file: {filename}")
-            result = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
-        for text in texts:
-            result = yaml_load_typed(schema=schema, data=text, defaults=result)
-    except ConfigError:
-        raise
-    except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
-        first_line = str(error).strip().splitlines()[0] if str(error).strip() else repr(error)
-        renamed = _renamed_field_error(
-            name for name in RENAMED_FIELDS if f"'{name}'" in first_line)
-        if renamed is not None:
-            raise renamed from None
-        raise ConfigError(f"{what}: {first_line}") from None
-    return result
-
-
 def load_scenario(
     *,
     filename: str | Path | None = None,
@@ -289,7 +248,7 @@ def scenario_with(base: Scenario | None = None, **overrides: Any) -> Scenario:
     scenario = base if base is not None else Scenario()
     fields = {field.name for field in dc.fields(Scenario)}
     unknown = sorted(set(overrides) - fields)
-    renamed = _renamed_field_error(unknown)
+    renamed = renamed_field_error(unknown)
     if renamed is not None:
         raise renamed
     if unknown:

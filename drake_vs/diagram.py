@@ -23,10 +23,10 @@ from pydrake.systems.primitives import (
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
 from drake_vs.config import Scenario
+from drake_vs.controllers import CONTROLLERS
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
 from drake_vs.kinematics import CameraKinematics
-from drake_vs.methods import METHODS
 from drake_vs.projection import CameraProjection, points_in_camera, project
 from drake_vs.tasks import initial_pose
 
@@ -135,7 +135,7 @@ def make_controller(scenario: Scenario) -> LeafSystem:
         ConfigError: when the law cannot serve the scenario's target or goal.
     """
     try:
-        return METHODS[scenario.method].make_controller(scenario)
+        return CONTROLLERS[scenario.method](scenario)
     except ValueError as error:
         raise ConfigError(f"{scenario.method}: {error}") from None
 

@@ -5,10 +5,10 @@ from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose, model_null
 from drake_vs.estimation.homography import (
     HomographyDecomposition,
     HomographyEstimate,
-    HomographyEstimator,
     decompose_homography,
     euclidean_homography,
 )
+from drake_vs.estimation.homography_estimator import HomographyEstimator
 from drake_vs.estimation.true_pose import TruePoseEstimator
 
 ESTIMATORS = ("true", "fiore", "homography", "none")

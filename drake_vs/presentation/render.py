@@ -169,11 +169,12 @@ def render_overview_svg() -> str:
 
     import matplotlib
 
-    from drake_vs.api import run_task
+    from drake_vs.config import scenario_with
     from drake_vs.presentation import plots
+    from drake_vs.simulate import run
 
     matplotlib.rcParams["svg.hashsalt"] = "drake-vs"  # stable ids in the SVG
-    figure = plots.overview(run_task(OVERVIEW["method"], OVERVIEW["task"], OVERVIEW["amount"]))
+    figure = plots.overview(run(scenario=scenario_with(**OVERVIEW)))
     buffer = io.StringIO()
     figure.savefig(buffer, format="svg", metadata={"Date": None})
     plots.plt.close(figure)
