@@ -1,6 +1,6 @@
-"""The Meshcat replay (issue 7): self-contained, animated, the logged path; and, where
-Chromium is installed, rendered in a real browser. A run on an arm (issue 8) also shows
-the arm, checked against an independent Denavit-Hartenberg model of the PUMA 560."""
+"""The Meshcat replay: self-contained, animated, the logged path; and, where Chromium is
+installed, rendered in a real browser. A run on an arm also shows the arm, checked against an
+independent Denavit-Hartenberg model of the PUMA 560."""
 
 import base64
 import dataclasses as dc
@@ -15,13 +15,10 @@ import matplotlib.image
 import msgpack
 import numpy as np
 import pytest
-from pydrake.common.schema import Transform
 
 from drake_vs import run_task
 from drake_vs.cli import main
 from drake_vs.presentation.replay import (
-    COLOURS,
-    JOINT_RADIUS_M,
     TARGET_COLOUR,
     VIEW_ASPECT,
     VIEW_HALF_ANGLE_RAD,
@@ -29,6 +26,8 @@ from drake_vs.presentation.replay import (
     view_for,
     write_replay,
 )
+from drake_vs.presentation.replay_arm import JOINT_RADIUS_M
+from drake_vs.presentation.style import law_rgb
 
 LAWS = ("pbvs", "ibvs", "2.5d")
 
@@ -127,7 +126,7 @@ def test_replay_renders_in_a_browser(html, tmp_path):
     assert len(target[target[:, 1] > legend_width]) > 5
     centres = []
     for law in LAWS:
-        found = pixels_of(COLOURS[law])
+        found = pixels_of(law_rgb(law))
         found = found[(found[:, 1] > legend_width) | (found[:, 0] > 120)]
         assert len(found) > 10, law
         centres.append(found[:, 1].mean())
@@ -135,7 +134,7 @@ def test_replay_renders_in_a_browser(html, tmp_path):
     assert centres == sorted(centres)
 
 
-# --- A run on the arm (issue 8) ------------------------------------------------------------
+# --- A run on the arm ------------------------------------------------------------
 
 # The published standard DH parameters of the PUMA 560 (Corke and Armstrong-Helouvry, 1994):
 # frame i = frame (i-1) · Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i); link_i is frame (i-1) · Rz(q_i).
@@ -296,7 +295,7 @@ def test_arm_geometry_is_fixed_in_each_link(arm_commands, arm_runs):
         assert found[path]["geometries"][0]["radius"] == JOINT_RADIUS_M
         colour = found[path]["materials"][0]["color"]
         rgb = [(colour >> shift & 0xFF) / 255 for shift in (16, 8, 0)]
-        np.testing.assert_allclose(rgb, COLOURS["pbvs"], atol=1 / 255)  # in the run's colour
+        np.testing.assert_allclose(rgb, law_rgb("pbvs"), atol=1e-12)  # in the run's colour
     assert f"{ARM_ROOT}/arm/base_link/pedestal" in found
     assert not [path for path in found if path.startswith(f"{FREE_ROOT}/arm")]
 
@@ -357,10 +356,14 @@ def test_free_run_beside_an_arm_is_drawn_as_before(arm_commands, arm_runs):
 
 def test_arm_that_does_not_carry_the_logged_camera_is_refused(arm_runs):
     arm = arm_runs[0]
-    moved = dc.replace(arm.scenario, arm=dc.replace(
-        arm.scenario.arm, X_FC=Transform(translation=[0.02, 0.0, 0.05])))
-    with pytest.raises(ValueError, match="forward kinematics"):
-        replay_html([dc.replace(arm, scenario=moved)])
+    # The logged camera 2 cm off the arm's camera frame at every step, then at one step only.
+    shifted = arm.p_WC + np.array([0.02, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"forward kinematics .* at t = 0 s is 0\.02 from"):
+        replay_html([dc.replace(arm, p_WC=shifted)])
+    one_step = arm.p_WC.copy()
+    one_step[-1, 2] += 1e-5
+    with pytest.raises(ValueError, match=re.escape(f"at t = {arm.t[-1]:.4g} s is 1e-05 from")):
+        replay_html([dc.replace(arm, p_WC=one_step)])
 
 
 def test_arm_that_could_not_start_shows_the_camera_only():
@@ -378,7 +381,7 @@ def test_replay_command_takes_an_arm(tmp_path, capsys):
                  "--amount", "120", "--html", str(page), "--set", "{arm: {}}"]) == 0
     assert capsys.readouterr().out.strip() == str(page)
     text = page.read_text()
-    assert "pbvs (arm): converged" in text
+    assert "PBVS (arm): converged" in text
     poses = animated_poses(commands(text))
     assert {f"{ARM_ROOT}/arm/{name}" for name in LINKS} <= set(poses)
     # A bad arm is refused in one line, and nothing is written.
