@@ -1,4 +1,4 @@
-"""Speed of the arm loop (issue 8): one run on the PUMA 560 against the free camera, and the
+"""Speed of the arm loop: one run on the PUMA 560 against the free camera, and the
 arm study's wall time.
 
 Run:  python benchmarks/bench_arm.py [--repeats 5] [--study] [--workers 2]
@@ -45,10 +45,10 @@ def micro_benchmark(calls: int = 2000) -> None:
 
     from drake_vs.arm.config import ArmConfig
     from drake_vs.arm.kinematics import ArmKinematics
-    from drake_vs.arm.setup import make_arm_setup
+    from drake_vs.arm.setup import place_arm
 
     X_WD = scaled_scene(Scenario(), 0.3).goal_pose()
-    setup = make_arm_setup(ArmConfig(), X_WD=X_WD, X_WC_initial=X_WD)
+    setup = place_arm(ArmConfig(), X_WD=X_WD)
     q = setup.q_goal + 0.1
     V_C = np.array([0.05, -0.02, 0.03, 0.2, -0.1, 0.3])
     dls = ArmKinematics(model=setup.model, q_initial=q)

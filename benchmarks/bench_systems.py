@@ -1,4 +1,4 @@
-"""µs per evaluation of each system's output (issue 3: estimators; issue 2: the loop's parts).
+"""µs per evaluation of each system's output (the estimators and the loop's parts).
 
 Run:  python benchmarks/bench_systems.py [--repeats 3000]
 

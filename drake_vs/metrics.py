@@ -18,7 +18,7 @@ TERMINATIONS = (
     "point_behind_camera",
     "singular",
     "diverged",
-    "joint_limit",  # the arm crossed a joint limit (issue 8)
+    "joint_limit",  # the arm crossed a joint limit (the camera on an arm)
     "unreachable",  # the arm cannot reach the initial camera pose: nothing was simulated
 )
 

@@ -15,7 +15,6 @@ import math
 import time
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
@@ -24,6 +23,7 @@ from drake_vs.arm.metrics import ArmMetrics
 from drake_vs.arm.model import ArmModel
 from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config import Scenario
+from drake_vs.config_key import config_key
 from drake_vs.dense_output import hermite, hermite_state
 from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
@@ -90,9 +90,9 @@ class RunResult:
 
 
 def loop_key(scenario: Scenario) -> str:
-    """What a built loop depends on: the scenario's YAML with its start left out."""
-    return yaml_dump_typed(dc.replace(scenario, task=Scenario.task, amount=Scenario.amount,
-                                      X_DC_initial=None))
+    """What a built loop depends on: the scenario's canonical text with its start left out."""
+    return config_key(dc.replace(scenario, task=Scenario.task, amount=Scenario.amount,
+                                 X_DC_initial=None))
 
 
 class ServoRunner:

@@ -1,4 +1,4 @@
-"""The paper's motivation, measured: every law with the camera on a PUMA 560 (issue 8).
+"""The paper's motivation, measured: every law with the camera on a PUMA 560.
 
 Run:  python experiments/arm_joint_limits_study.py
       [--out results] [--config STUDY.yaml] [--workers N] [--set YAML]

@@ -1,4 +1,4 @@
-"""The servo loop on the arm (issue 8): the same camera motion as the free camera when the
+"""The servo loop on the arm: the same camera motion as the free camera when the
 limits are far and the mapping exact; a constructed path that must cross a joint limit."""
 
 import math

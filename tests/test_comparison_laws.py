@@ -1,4 +1,4 @@
-"""Closed-loop behaviours that the literature reports for the comparison laws (issue 4), on
+"""Closed-loop behaviours that the literature reports for the comparison laws, on
 the standard set-up of SPEC §2."""
 
 import numpy as np

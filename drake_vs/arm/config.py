@@ -20,7 +20,7 @@ def default_X_FC() -> Transform:
 
 @dc.dataclass
 class ArmConfig:
-    """An eye-in-hand arm carrying the camera (issue 8). All angles in degrees."""
+    """An eye-in-hand arm carrying the camera. All angles in degrees."""
 
     # A URDF or SDFormat file of one fixed-base serial model; None: the bundled PUMA 560
     # (drake_vs/models/puma560.urdf).

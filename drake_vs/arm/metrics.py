@@ -1,4 +1,4 @@
-"""Metrics of an arm run (issue 8), as pure functions of the logged joint trajectories.
+"""Metrics of an arm run, as pure functions of the logged joint trajectories.
 
 ``q`` and ``q_dot`` are (n, J): one row per logged step, one column per joint.
 """
