@@ -223,7 +223,8 @@ def _command_experiment(args: argparse.Namespace) -> int:
 
 
 def _command_study(args: argparse.Namespace) -> int:
-    from drake_vs.presentation.study_reports import load_study_file, run_studies
+    from drake_vs.presentation.study_reports import run_studies
+    from drake_vs.studies.study_file import load_study_file
 
     study = load_study_file(filename=args.config, data=args.overrides)
     if args.scheduler is not None:

@@ -157,7 +157,7 @@ OVERVIEW_STEM = "overview_ibvs_optical_axis_rotation_120"
 def overview_signature() -> str:
     """A hash of what the overview figure depends on: the simulating code and the plots."""
     from drake_vs.presentation import plots
-    from drake_vs.studies.benchmark import code_fingerprint
+    from drake_vs.studies.store import code_fingerprint
 
     text = code_fingerprint() + Path(plots.__file__).read_text(encoding="utf-8")
     return hashlib.sha256((text + repr(sorted(OVERVIEW.items()))).encode()).hexdigest()

@@ -1,4 +1,4 @@
-"""The main job: run a study and write its table, figures and report (issue 5).
+"""The main job: run a study and write its table, figures and report.
 
 ``reproduce(study, results_dir)`` writes, atomically, into ``results_dir``:
 ``runs.csv`` (one row per run), ``figures/fig<N>_<task>.{png,svg}`` (the paper's laws) and
@@ -14,15 +14,10 @@ from drake_vs.files import write_text_atomically
 from drake_vs.presentation.arm_report import arm_figure, arm_section
 from drake_vs.presentation.figures import FIGURES, task_figure, trajectory_figure
 from drake_vs.presentation.report import findings, report_markdown
-from drake_vs.studies.arm import ArmResults, arm_table_columns, run_arm_study
-from drake_vs.studies.benchmark import (
-    Study,
-    StudyResults,
-    TaskSweep,
-    columns_csv,
-    execute,
-    table_csv,
-)
+from drake_vs.studies.arm import ArmResults, run_arm_study
+from drake_vs.studies.benchmark import Study, StudyResults, execute
+from drake_vs.studies.sweeps import TaskSweep
+from drake_vs.studies.tables import ARM_TABLE_COLUMNS, columns_csv, table_csv
 
 
 @dc.dataclass
@@ -90,7 +85,7 @@ def write_arm_study(study: Study, results_dir: Path
     ``figures/arm_joint_limits``; (its results, the table, the figures)."""
     arm_results = run_arm_study(study.arm, study, results_dir=results_dir)
     table = results_dir / "arm_runs.csv"
-    write_text_atomically(table, columns_csv(arm_results.rows, arm_table_columns()))
+    write_text_atomically(table, columns_csv(arm_results.rows, ARM_TABLE_COLUMNS))
     return arm_results, table, arm_figure(arm_results.rows, study.methods,
                                           results_dir / "figures" / "arm_joint_limits")
 
@@ -109,7 +104,7 @@ EXPERIMENTS = {
     "fig5_feature_plane_rotation": "feature-plane-rotation",
     "fig6_general_motion": "general-motion",
     "fig7_general_motion_trajectories": None,
-    "arm_joint_limits": "arm",  # the arm study alone (issue 8)
+    "arm_joint_limits": "arm",  # the arm study alone
 }
 
 

@@ -1,7 +1,6 @@
 """``drake-vs study``: convergence-domain and robustness studies on Dask, with their tables,
 figures and reports."""
 
-import dataclasses as dc
 import math
 from pathlib import Path
 
@@ -12,43 +11,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.config import ConfigError, layer_yaml
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.style import law_colour, law_name, save_figure
-from drake_vs.studies.benchmark import TABLE_COLUMNS, columns_csv
-from drake_vs.studies.domain import (
-    OUTCOMES,
-    POSE_COLUMNS,
-    DomainStudy,
-    run_domain_study,
-    success_map,
-    summarise,
-)
-from drake_vs.studies.executors import DaskConfig
+from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
-
-
-@dc.dataclass
-class StudyFile:
-    """What ``drake-vs study --config FILE`` reads: one or both studies, and where to run."""
-
-    domain: DomainStudy | None = None
-    robustness: RobustnessStudy | None = None
-    dask: DaskConfig = dc.field(default_factory=DaskConfig)
-
-
-def load_study_file(*, filename: Path | None = None, data: list[str] | None = None
-                    ) -> StudyFile:
-    """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
-
-    Raises:
-        ConfigError: for a missing file, an unknown field, a wrong type, or no study.
-    """
-    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=data or [],
-                       what="study configuration")
-    if study.domain is None and study.robustness is None:
-        raise ConfigError("the study names no study: give domain: and/or robustness:")
-    return study
+from drake_vs.studies.statistics import OUTCOMES, success_map, summarise
+from drake_vs.studies.study_file import StudyFile
+from drake_vs.studies.tables import DOMAIN_COLUMNS, ROBUSTNESS_COLUMNS, columns_csv
 
 
 def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[Path]:
@@ -129,7 +98,7 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
         f"the box {sampling.translation_min_m} … {sampling.translation_max_m} m, aimed at "
         f"the object origin, rolled by up to ±{sampling.max_roll_deg:g}° and tilted by up to "
         f"{sampling.max_tilt_deg:g}°; kept only with the whole target in view; seed "
-        f"{sampling.seed} (drake_vs/studies/domain.py)." + (
+        f"{sampling.seed} (drake_vs/studies/sampling.py)." + (
             " Pose-based laws on the true pose." if study.oracle_pose else ""), "",
         "| law | success | 95 % interval | time to convergence s (10/50/90 %) | path length "
         "ratio (10/50/90 %) | " + " | ".join(o.replace("_", " ") for o in OUTCOMES) + " |",
@@ -208,7 +177,7 @@ def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
         folder = Path(out) / "domain"
         rows = run_domain_study(study.domain, results_dir=folder, dask=study.dask,
                                 client=client)
-        write_text_atomically(folder / "runs.csv", columns_csv(rows, POSE_COLUMNS + TABLE_COLUMNS))
+        write_text_atomically(folder / "runs.csv", columns_csv(rows, DOMAIN_COLUMNS))
         figures = domain_figures(study.domain, rows, folder / "figures")
         write_text_atomically(folder / "REPORT.md", domain_report(study.domain, rows, figures))
         written += [folder / "runs.csv", folder / "REPORT.md", *figures]
@@ -216,8 +185,7 @@ def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
         folder = Path(out) / "robustness"
         rows = run_robustness_study(study.robustness, results_dir=folder, dask=study.dask,
                                     client=client)
-        write_text_atomically(folder / "runs.csv",
-                              columns_csv(rows, ["condition", *TABLE_COLUMNS]))
+        write_text_atomically(folder / "runs.csv", columns_csv(rows, ROBUSTNESS_COLUMNS))
         figures = robustness_figures(study.robustness, rows, folder / "figures")
         write_text_atomically(folder / "REPORT.md",
                               robustness_report(study.robustness, rows, figures))

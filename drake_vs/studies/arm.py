@@ -1,11 +1,12 @@
-"""The paper's motivation, measured: every law on an eye-in-hand PUMA 560 (issue 8).
+"""The paper's motivation, measured: every law on an eye-in-hand PUMA 560.
 
-The paper argues (abstract, Secs. I and VII) that image-based and partitioned laws drive the
-camera on Cartesian paths that take a robot to its joint limits, while the shortest-path law
-"avoids the limits in most cases". This study runs every law, on the benchmark's task
-sweeps and on random starting poses, with the camera on the flange of a PUMA 560 whose
-joint velocities come from the law's twist by damped least squares (limits not enforced:
-a run that crosses one ends as ``joint_limit``), and counts the runs that reach a limit.
+Kyrki et al. (2004) argue (abstract, Secs. I and VII) that image-based and partitioned laws
+drive the camera on Cartesian paths that take a robot to its joint limits, while the
+shortest-path law "avoids the limits in most cases". This study runs every law, on the
+benchmark's task sweeps and on random starting poses, with the camera on the flange of a
+PUMA 560 whose joint velocities come from the law's twist by damped least squares (limits
+not enforced: a run that crosses one ends as ``joint_limit``), and counts the runs that
+reach a limit.
 
 The scene is the standard set-up scaled by ``scene_scale`` (target, goal distance and the
 translation task's amounts): a pinhole image is unchanged when the whole scene scales, and
@@ -18,32 +19,20 @@ import dataclasses as dc
 import math
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform
 
 from drake_vs.arm.config import ArmConfig
-from drake_vs.config import ConfigError, Scenario, scenario_with
+from drake_vs.config import Scenario, scenario_with
+from drake_vs.errors import ConfigError
+from drake_vs.studies.executors import Executor, ProcessPool, run_specs
+from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses
+from drake_vs.studies.specs import RunSpec, setup_text
+from drake_vs.studies.statistics import wilson_interval
+from drake_vs.studies.sweeps import Sweeps
+from drake_vs.studies.tables import run_row
 from drake_vs.tasks import TASKS
-
-# drake_vs.studies.benchmark holds a Study's ArmStudy: its imports of it come late.
-if TYPE_CHECKING:
-    from drake_vs.studies.benchmark import Study
-
-ARM_COLUMNS = [
-    "min_joint_limit_margin", "limiting_joint", "joint_limit_reached", "joint_limit_time_s",
-    "min_manipulability", "joint_path_length_rad", "max_joint_speed_fraction",
-    "max_tracking_error_linear_mps", "max_tracking_error_angular_radps",
-]
-SET_COLUMNS = ["set", "pose", "rotation_deg", "distance_m"]
-
-
-def arm_table_columns() -> list[str]:
-    """The columns of arm_runs.csv: which set, the benchmark's columns, the arm's metrics."""
-    from drake_vs.studies.benchmark import TABLE_COLUMNS
-
-    return SET_COLUMNS + TABLE_COLUMNS + ARM_COLUMNS
 
 
 def scaled_scene(scenario: Scenario, scale: float) -> Scenario:
@@ -69,8 +58,9 @@ class ArmStudy:
     # The standard scene scaled by this (module docstring).
     scene_scale: float = 0.3
     arm: ArmConfig = dc.field(default_factory=ArmConfig)
-    # Random starting poses: drake_vs.studies.domain's default distribution (its translation box
-    # scaled with the scene), this many, from this seed; on the finite image plane.
+    # Random starting poses: drake_vs.studies.sampling's default distribution (its
+    # translation box scaled with the scene), this many, from this seed; on the finite
+    # image plane.
     random_poses: int = 300
     seed: int = 2004
 
@@ -83,79 +73,77 @@ class ArmStudy:
         except ValueError as error:
             raise ConfigError(str(error)) from None
 
-    def sampling(self):
+    def sampling(self) -> PoseSampling:
         """The random poses' PoseSampling, its box scaled with the scene."""
-        from drake_vs.studies.domain import PoseSampling
-
         default = PoseSampling()
         return PoseSampling(
             poses=self.random_poses, seed=self.seed,
             translation_min_m=[self.scene_scale * v for v in default.translation_min_m],
             translation_max_m=[self.scene_scale * v for v in default.translation_max_m])
 
-    def base(self, study: "Study") -> Scenario:
+    def base(self, study: Sweeps) -> Scenario:
         """The benchmark study's set-up, scaled, on the arm."""
         return dc.replace(scaled_scene(study.scenario, self.scene_scale), arm=self.arm)
 
-    def sweep_scenarios(self, study: "Study") -> list[Scenario]:
-        base = self.base(study)
-        return [scenario_with(base, method=method, task=sweep.task,
-                              amount=scaled_amount(sweep.task, amount, self.scene_scale))
+    def random_base(self, study: Sweeps) -> Scenario:
+        """The set-up of the random poses: ``base`` on the finite image plane."""
+        return scenario_with(self.base(study), camera={"image_plane": "finite"})
+
+    def poses(self, study: Sweeps) -> list[StartPose]:
+        """The random starting poses."""
+        return sample_poses(self.sampling(), self.random_base(study))
+
+    def sweep_specs(self, study: Sweeps) -> list[RunSpec]:
+        """The task sweeps' runs, in the benchmark table's order: task, amount, law."""
+        base = setup_text(self.base(study))
+        return [RunSpec.make(base, method=method, task=sweep.task,
+                             amount=scaled_amount(sweep.task, amount, self.scene_scale))
                 for sweep in study.tasks for amount in sweep.resolved_amounts()
                 for method in study.methods]
 
-    def poses(self, study: "Study") -> list:
-        """The random starting poses (drake_vs.studies.domain.StartPose)."""
-        from drake_vs.studies.domain import sample_pose
-
-        base = self._finite(self.base(study))
-        return [sample_pose(self.sampling(), i, base) for i in range(self.random_poses)]
-
-    def _finite(self, scenario: Scenario) -> Scenario:
-        return scenario_with(scenario, camera={"image_plane": "finite"})
-
-    def pose_scenarios(self, study: "Study", poses: list) -> list[Scenario]:
-        base = self._finite(self.base(study))
-        return [scenario_with(base, method=method, X_DC_initial=Transform(pose.X_DC))
+    def pose_specs(self, study: Sweeps, poses: list[StartPose]) -> list[RunSpec]:
+        """The random poses' runs: each pose, then each law."""
+        base = setup_text(self.random_base(study))
+        return [RunSpec.make(base, method=method, X_DC_initial=pose.X_DC)
                 for pose in poses for method in study.methods]
 
 
 @dc.dataclass
 class ArmResults:
-    rows: list[dict]  # ARM_TABLE_COLUMNS; "set" is "sweep" or "random"
+    rows: list[dict]  # tables.ARM_TABLE_COLUMNS; "set" is "sweep" or "random"
     ran: int
     wall_time_s: float
 
 
-def run_arm_study(arm_study: ArmStudy, study: "Study", *, results_dir: Path) -> ArmResults:
-    """Run (or read from the cache) the sweeps and the random poses on the arm.
+def run_arm_study(arm_study: ArmStudy, study: Sweeps, *, results_dir: Path,
+                  executor: Executor | None = None) -> ArmResults:
+    """Run (or read from the store) the sweeps and the random poses on the arm.
+
+    Args:
+        arm_study: the arm study.
+        study: the benchmark study whose laws, sweeps and set-up it takes.
+        results_dir: its folder; runs are stored in ``cache`` below it.
+        executor: where to run (default: a ProcessPool of ``study.workers``).
 
     Raises:
         ConfigError: for an invalid study, before anything runs.
     """
-    from drake_vs.studies.benchmark import TABLE_COLUMNS, run_scenarios
-
     start = time.perf_counter()
     arm_study.validate()
-    sweeps = arm_study.sweep_scenarios(study)
+    sweeps = arm_study.sweep_specs(study)
     poses = arm_study.poses(study)
-    randoms = arm_study.pose_scenarios(study, poses)
-    for scenario in {s.method: s for s in sweeps}.values():
-        scenario.validate()
-    records, _, ran = run_scenarios(sweeps + randoms, results_dir=results_dir,
-                                    workers=study.workers, label="arm runs")
-    rows = []
-    pose_of_run = [pose for pose in poses for _ in study.methods]
-    for index, record in enumerate(records):
-        row = {column: record.get(column) for column in TABLE_COLUMNS + ARM_COLUMNS}
-        if index < len(sweeps):  # the sweeps first, in the benchmark table's order
-            row |= {"set": "sweep", "pose": None, "rotation_deg": None, "distance_m": None}
-        else:
-            pose = pose_of_run[index - len(sweeps)]
-            row |= {"set": "random", "pose": pose.index, "rotation_deg": pose.rotation_deg,
-                    "distance_m": pose.distance_m}
-        rows.append(row)
-    return ArmResults(rows, ran, time.perf_counter() - start)
+    randoms = arm_study.pose_specs(study, poses)
+    for spec in {spec.grouping()[1]: spec for spec in sweeps}.values():  # one per law
+        spec.scenario().validate()
+    outcome = run_specs(sweeps + randoms, results_dir=results_dir,
+                        executor=executor or ProcessPool(study.workers), label="arm runs")
+    labels = [{"set": "sweep", "pose": None, "rotation_deg": None, "distance_m": None}
+              for _ in sweeps]
+    labels += [{"set": "random", "pose": pose.index, "rotation_deg": pose.rotation_deg,
+                "distance_m": pose.distance_m} for pose in poses for _ in study.methods]
+    rows = [run_row(record, key, label)
+            for label, key, record in zip(labels, outcome.keys, outcome.records, strict=True)]
+    return ArmResults(rows, outcome.ran, time.perf_counter() - start)
 
 
 @dc.dataclass(frozen=True)
@@ -179,8 +167,6 @@ class LimitSummary:
 def summarise_limits(rows: list[dict], methods: list[str], set_name: str | None = None
                      ) -> list[LimitSummary]:
     """Per law: reachable runs, runs that reached a joint limit, converged runs."""
-    from drake_vs.studies.domain import wilson_interval
-
     summaries = []
     for method in methods:
         mine = [r for r in rows if r["method"] == method
@@ -193,7 +179,7 @@ def summarise_limits(rows: list[dict], methods: list[str], set_name: str | None 
             joints[r["limiting_joint"]] = joints.get(r["limiting_joint"], 0) + 1
         summaries.append(LimitSummary(
             method, len(mine), len(reachable), len(reached),
-            wilson_interval(len(reached), len(reachable)) if reachable else (math.nan,) * 2,
+            wilson_interval(len(reached), len(reachable)),
             sum(r["termination"] == "converged" for r in reachable),
             margins[len(margins) // 2] if margins else None, dict(sorted(joints.items()))))
     return summaries

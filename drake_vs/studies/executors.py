@@ -1,177 +1,167 @@
-"""Large studies on Dask (``dask.distributed``): batches of runs into the resumable store.
+"""Running a study's runs into its run store: the jobs, the worker function, the process pool.
 
-With no scheduler address a ``LocalCluster`` of worker processes starts on this machine
-(loopback only, no dashboard); with an address the same code runs on that cluster. Runs are
-sent in batches; each finished run is written to the study's cache as it arrives (atomic
-JSON files named by the run's hash, as in the benchmark), so a lost worker costs only its
-batch, which Dask runs again elsewhere, and a stopped study resumes where it was.
+Every study turns its runs into ``RunSpec``s and calls ``run_specs``: the runs not yet in the
+store become ``Job``s, grouped into batches of runs that share a set-up, a law and an
+estimator (one built loop serves them all, only the start changes) and handed to an
+executor — ``InProcess``, ``ProcessPool`` here or ``DaskExecutor``
+(drake_vs.studies.dask_cluster) — which calls ``run_batch`` on each batch in some process
+and gives back the batch's results; every result is written to the store as it arrives,
+with a progress bar (tqdm: count, rate, time left; quiet when stderr is not a terminal).
 """
 
 import dataclasses as dc
-import functools
-import hashlib
-import json
-import logging
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from multiprocessing import get_context
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
-from pydrake.common.schema import Transform
-from pydrake.common.yaml import yaml_load_typed
-from pydrake.math import RigidTransform
+from tqdm import tqdm
 
-from drake_vs.config import ConfigError, Scenario
-from drake_vs.studies.benchmark import Progress, code_fingerprint, record_path, store
+from drake_vs.simulate import run
+from drake_vs.studies.specs import RunSpec
+from drake_vs.studies.store import RunStore, code_fingerprint, run_key
+
+# A finished job: its key, its summary record and its trajectories (None when not kept).
+Result = tuple[str, dict, dict[str, np.ndarray] | None]
+# The trajectories kept for a Job with ``trajectory``.
+TRAJECTORY_NAMES = ("t", "image_points", "s_star", "p_WC", "q_WC")
 
 
 @dc.dataclass(frozen=True)
-class RunSpec:
-    """One run as a shared set-up (Scenario YAML) and the few fields that change per run,
-    as plain JSON values: cheap to send, hash and rebuild, thousands of times."""
+class Job:
+    """One run to simulate and store."""
 
-    base: str
-    # method, task, amount, estimator, and X_DC_initial as a 4×4 matrix (nested lists).
-    changes: str  # JSON, keys sorted
-
-    @staticmethod
-    def make(base: str, **changes) -> "RunSpec":
-        return RunSpec(base, json.dumps(changes, sort_keys=True))
-
-    def key(self, fingerprint: str) -> str:
-        digest = hashlib.sha256(f"{fingerprint}\n{self.base}\n{self.changes}".encode())
-        return "s" + digest.hexdigest()[:23]
-
-    def scenario(self) -> Scenario:
-        changes = json.loads(self.changes)
-        pose = changes.pop("X_DC_initial", None)
-        if pose is not None:
-            changes["X_DC_initial"] = Transform(RigidTransform(np.asarray(pose)))
-        return dc.replace(_parse_base(self.base), **changes)
+    key: str
+    spec: RunSpec
+    # Keep its trajectories (TRAJECTORY_NAMES) beside its record.
+    trajectory: bool = False
 
 
-@functools.lru_cache(maxsize=64)
-def _parse_base(text: str) -> Scenario:
-    return yaml_load_typed(schema=Scenario, data=text, defaults=Scenario())
+def run_batch(jobs: list[Job]) -> list[Result]:
+    """Run each job in this process, in order; (key, summary, trajectories or None) each."""
+    results = []
+    for job in jobs:
+        result = run(scenario=job.spec.scenario())
+        trajectory = ({name: getattr(result, name) for name in TRAJECTORY_NAMES}
+                      if job.trajectory else None)
+        results.append((job.key, result.summary(), trajectory))
+    return results
+
+
+def batches(jobs: Iterable[Job], size: int) -> list[list[Job]]:
+    """The jobs in batches of at most ``size``, each of one set-up, law and estimator, in the
+    order their groups first appear."""
+    groups: dict[tuple, list[Job]] = {}
+    for job in jobs:
+        groups.setdefault(job.spec.grouping(), []).append(job)
+    return [group[first:first + size] for group in groups.values()
+            for first in range(0, len(group), size)]
+
+
+class Executor(Protocol):
+    """Runs batches of jobs somewhere and reports each finished batch."""
+
+    def batch_size(self, jobs: int) -> int:
+        """Runs per batch for this many jobs."""
+
+    def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
+        """Call ``run_batch`` on every batch and ``on_batch`` with each one's results."""
 
 
 @dc.dataclass
-class DaskConfig:
-    """Where and how a study runs."""
+class InProcess:
+    """Every run in this process, one after the other."""
 
-    # A scheduler address (e.g. tcp://10.0.0.5:8786); None: a LocalCluster on this machine.
-    scheduler: str | None = None
-    # LocalCluster worker processes; 0 for one per core.
+    def batch_size(self, jobs: int) -> int:
+        return 1
+
+    def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
+        for batch in work:
+            on_batch(run_batch(batch))
+
+
+@dc.dataclass
+class ProcessPool:
+    """A pool of worker processes (spawned, so no state is inherited) for the whole job
+    list; one worker runs in this process instead."""
+
+    # Worker processes; 0 for one per core.
     workers: int = 0
-    # Runs per Dask task.
-    batch_size: int = 20
-    # Seconds to wait for the scheduler (and the local cluster) to answer.
-    connect_timeout_s: float = 10.0
-    # Memory of each LocalCluster worker before its nanny restarts it (its batch in flight
-    # runs again). pydrake cannot free LeafSystems written in Python (RobotLocomotion/drake
-    # issues 22515 and 24162), about 0.6 MB per run, so long studies need the restarts.
-    worker_memory_limit: str = "2GiB"
+    # Most runs per batch (fewer when there are few jobs, to keep every worker busy).
+    max_batch: int = 16
 
-    def validate(self) -> None:
-        if not (isinstance(self.workers, int) and self.workers >= 0):
-            raise ConfigError(f"dask.workers must be a whole number >= 0, got {self.workers!r}")
-        if not (isinstance(self.batch_size, int) and self.batch_size >= 1):
-            raise ConfigError(f"dask.batch_size must be >= 1, got {self.batch_size!r}")
-        if not self.connect_timeout_s > 0:
-            raise ConfigError("dask.connect_timeout_s must be > 0")
-        from dask.utils import parse_bytes
+    def processes(self) -> int:
+        return self.workers or os.cpu_count() or 1
 
-        try:
-            limit = parse_bytes(self.worker_memory_limit)
-        except (ValueError, TypeError):
-            raise ConfigError(f"dask.worker_memory_limit: not a size: "
-                              f"{self.worker_memory_limit!r}") from None
-        if limit < 512 * 2**20:  # a worker with pydrake loaded needs about 250 MB
-            raise ConfigError("dask.worker_memory_limit must be at least 512MiB")
+    def batch_size(self, jobs: int) -> int:
+        return max(1, min(self.max_batch, jobs // (4 * self.processes())))
+
+    def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
+        if self.processes() == 1:
+            InProcess().run(work, on_batch)
+            return
+        with ProcessPoolExecutor(max_workers=self.processes(),
+                                 mp_context=get_context("spawn")) as pool:
+            pending = {pool.submit(run_batch, batch) for batch in work}
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    on_batch(future.result())
 
 
-def run_batch(batch: list[tuple[str, RunSpec]]) -> list[tuple[str, dict]]:
-    """A Dask task: run each (key, RunSpec); their summaries."""
-    from drake_vs.studies.benchmark import summarise_run
+@dc.dataclass
+class Outcome:
+    """What ``run_specs`` gives back."""
 
-    return [(key, summarise_run(spec.scenario())) for key, spec in batch]
-
-
-def connect(config: DaskConfig):
-    """A Dask client: to ``config.scheduler``, or to a new LocalCluster.
-
-    Raises:
-        ConfigError: when the scheduler does not answer within the timeout.
-    """
-    import dask
-    from dask.distributed import Client, LocalCluster
-
-    timeout = f"{config.connect_timeout_s}s"
-    if config.scheduler is None:
-        # Restart a worker at the memory limit, never pause or spill it: the memory is
-        # leaked systems, not data that spilling could free.
-        with dask.config.set({"distributed.worker.memory.target": False,
-                              "distributed.worker.memory.spill": False,
-                              "distributed.worker.memory.pause": False,
-                              "distributed.worker.memory.terminate": 0.95}):
-            cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
-                                   threads_per_worker=1, processes=True, host="127.0.0.1",
-                                   dashboard_address=None, silence_logs=logging.ERROR,
-                                   memory_limit=config.worker_memory_limit)
-        return Client(cluster, timeout=timeout)
-    try:
-        return Client(config.scheduler, timeout=timeout)
-    except (OSError, TimeoutError) as error:
-        raise ConfigError(f"the Dask scheduler at {config.scheduler} did not answer within "
-                          f"{config.connect_timeout_s:g} s ({type(error).__name__})") from None
+    keys: list[str]  # of each spec, in order
+    records: list[dict]  # each spec's stored summary, in order
+    trajectories: list[dict[str, np.ndarray]]  # of each trajectory spec, in order
+    ran: int  # runs simulated now (the others were in the store)
 
 
-def run_campaign(specs: list[RunSpec], *, results_dir: Path, config: DaskConfig,
-                 label: str = "runs", client=None,
-                 on_result: Callable[[int], None] | None = None) -> dict[str, dict]:
-    """Run every RunSpec not yet in ``results_dir/cache`` on Dask; every record, by key.
+def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
+              label: str = "runs", trajectory_specs: Iterable[RunSpec] = (),
+              on_result: Callable[[int], None] | None = None) -> Outcome:
+    """Run every spec not in the store ``results_dir/cache`` on ``executor``; their records.
 
     Args:
-        specs: the runs (duplicates are run once).
-        results_dir: the study's folder; records go to its ``cache``.
-        config: where to run.
+        specs: the runs (a run given twice is run once).
+        results_dir: the study's folder; its runs are stored in ``cache`` below it.
+        executor: where the runs not yet stored are simulated.
         label: the progress bar's label.
-        client: an existing Dask client to use instead of connecting.
+        trajectory_specs: runs whose trajectories are kept too (they need not be in specs).
         on_result: called with the number of runs stored so far, after each one.
     """
-    from dask.distributed import as_completed
-
-    cache = Path(results_dir) / "cache"
-    cache.mkdir(parents=True, exist_ok=True)
-    for leftover in cache.glob(".*"):  # temporary files of a write that was stopped
-        leftover.unlink(missing_ok=True)
+    store = RunStore(Path(results_dir) / "cache")
+    store.clean()
     fingerprint = code_fingerprint()
-    keys = {}
+    trajectory_specs = list(trajectory_specs)
+    jobs: dict[str, Job] = {}
     for spec in specs:
-        keys.setdefault(spec.key(fingerprint), spec)
-    missing = [(key, spec) for key, spec in keys.items()
-               if not record_path(cache, key).exists()]
-    progress = Progress(len(keys), len(keys) - len(missing), label)
-    if missing:
-        own_client = client is None
-        client = client or connect(config)
-        try:
-            size = config.batch_size
-            batches = [missing[i:i + size] for i in range(0, len(missing), size)]
-            futures = client.map(run_batch, batches, pure=False)
-            stored = 0
-            for future in as_completed(futures):
-                for key, summary in future.result():
-                    store(cache, key, summary, None)
-                    stored += 1
-                    progress.advance()
-                    if on_result is not None:
-                        on_result(stored)
-        finally:
-            if own_client:
-                cluster = getattr(client, "cluster", None)
-                client.close()
-                if cluster is not None:
-                    cluster.close()
-    return {key: json.loads(record_path(cache, key).read_text(encoding="utf-8"))
-            for key in keys}
+        jobs.setdefault(run_key(spec, fingerprint), Job(run_key(spec, fingerprint), spec))
+    for spec in trajectory_specs:
+        key = run_key(spec, fingerprint)
+        jobs[key] = Job(key, spec, trajectory=True)
+    missing = [job for job in jobs.values() if not store.has(job.key, trajectory=job.trajectory)]
+    stored = 0
+    with tqdm(total=len(jobs), initial=len(jobs) - len(missing), desc=label, unit="run",
+              disable=None, dynamic_ncols=True) as progress:
+
+        def keep(results: list[Result]) -> None:
+            nonlocal stored
+            for key, summary, trajectory in results:
+                store.write(key, summary, trajectory)
+                stored += 1
+                progress.update()
+                if on_result is not None:
+                    on_result(stored)
+
+        if missing:
+            executor.run(batches(missing, executor.batch_size(len(missing))), keep)
+    keys = [run_key(spec, fingerprint) for spec in specs]
+    return Outcome(keys, [store.record(key) for key in keys],
+                   [store.trajectory(run_key(spec, fingerprint)) for spec in trajectory_specs],
+                   len(missing))

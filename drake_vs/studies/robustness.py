@@ -1,16 +1,19 @@
 """Robustness studies: every law from the benchmark's starting poses, under each of a list of
-camera conditions — pixel noise, frame rates, latency, calibration errors, a wrong d̂*
-(issue 6). A condition is YAML text of Scenario fields layered on the study's set-up."""
+camera conditions — pixel noise, frame rates, latency, calibration errors, a wrong estimate
+d̂* of the goal distance (which the paper's hybrid law and the 2.5-D law of Malis et al.
+1999 use). A condition is YAML text of Scenario fields layered on the study's set-up."""
 
 import dataclasses as dc
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_dump_typed
-
-from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
+from drake_vs.config import Scenario, load_scenario, scenario_with
+from drake_vs.errors import ConfigError
 from drake_vs.methods import METHODS, check_methods
-from drake_vs.studies.benchmark import TaskSweep
-from drake_vs.studies.executors import DaskConfig, RunSpec, run_campaign
+from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
+from drake_vs.studies.executors import Executor, run_specs
+from drake_vs.studies.specs import RunSpec, setup_text
+from drake_vs.studies.sweeps import TaskSweep
+from drake_vs.studies.tables import run_row
 
 
 @dc.dataclass
@@ -61,7 +64,7 @@ class RobustnessStudy:
     conditions: list[Condition] = dc.field(default_factory=_default_conditions)
 
     def runs(self) -> list[tuple[Condition, RunSpec]]:
-        """(condition, RunSpec) of every run, validated.
+        """(condition, RunSpec) of every run, validated: each condition, start, then law.
 
         Raises:
             ConfigError: naming the first invalid law, start or condition.
@@ -75,14 +78,13 @@ class RobustnessStudy:
                 base = load_scenario(data=condition.overrides or "{}", defaults=self.scenario)
             except ConfigError as error:
                 raise ConfigError(f"condition {condition.label!r}: {error}") from None
-            text = yaml_dump_typed(base)
+            text = setup_text(base)
             for sweep in self.starts:
                 for amount in sweep.resolved_amounts():
                     for method in self.methods:
-                        scenario = scenario_with(base, method=method, task=sweep.task,
-                                                 amount=amount)
                         try:
-                            scenario.validate()
+                            scenario_with(base, method=method, task=sweep.task,
+                                          amount=amount).validate()
                         except ConfigError as error:
                             raise ConfigError(f"condition {condition.label!r}: {error}"
                                               ) from None
@@ -92,20 +94,23 @@ class RobustnessStudy:
 
 
 def run_robustness_study(study: RobustnessStudy, *, results_dir: Path, dask: DaskConfig,
-                         client=None) -> list[dict]:
-    """Run the study (cached, resumable); one row per (condition, start, law)."""
-    from drake_vs.studies.benchmark import TABLE_COLUMNS, code_fingerprint
+                         client=None, executor: Executor | None = None) -> list[dict]:
+    """Run the study (stored, resumable); one row per (condition, start, law).
 
+    Args:
+        study: the study.
+        results_dir: its folder; runs are stored in ``cache`` below it.
+        dask: where to run, unless ``executor`` or ``client`` is given.
+        client: a Dask client to run on instead of a new cluster.
+        executor: where to run instead of Dask (e.g. a ProcessPool).
+
+    Raises:
+        ConfigError: for an invalid study, before anything runs.
+    """
     dask.validate()
     runs = study.runs()
-    records = run_campaign([spec for _, spec in runs], results_dir=results_dir, config=dask,
-                           label="robustness", client=client)
-    fingerprint = code_fingerprint()
-    rows = []
-    for condition, spec in runs:
-        key = spec.key(fingerprint)
-        row = {"condition": condition.label}
-        row |= {column: records[key].get(column) for column in TABLE_COLUMNS if column != "key"}
-        row["key"] = key
-        rows.append(row)
-    return rows
+    outcome = run_specs([spec for _, spec in runs], results_dir=results_dir,
+                        executor=executor or DaskExecutor(dask, client), label="robustness")
+    return [run_row(record, key, {"condition": condition.label})
+            for (condition, _), key, record in zip(runs, outcome.keys, outcome.records,
+                                                   strict=True)]

@@ -9,12 +9,14 @@ import numpy as np
 import pytest
 
 from drake_vs import ConfigError, run_task
-from drake_vs.presentation.study_reports import load_study_file, run_studies
+from drake_vs.presentation.study_reports import run_studies
 from drake_vs.simulate import run
-from drake_vs.studies.benchmark import TaskSweep
-from drake_vs.studies.domain import DomainStudy, PoseSampling, run_domain_study, sample_pose
-from drake_vs.studies.executors import DaskConfig, connect
+from drake_vs.studies.dask_cluster import DaskConfig, connect
+from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.robustness import Condition, RobustnessStudy
+from drake_vs.studies.sampling import PoseSampling, sample_pose
+from drake_vs.studies.study_file import load_study_file
+from drake_vs.studies.sweeps import TaskSweep
 
 
 def test_ideal_options_reproduce_the_ideal_run_exactly():

@@ -1,0 +1,33 @@
+"""What ``drake-vs study --config FILE`` reads: one or both Dask studies, and where to run."""
+
+import dataclasses as dc
+from pathlib import Path
+
+from drake_vs.config import layer_yaml
+from drake_vs.errors import ConfigError
+from drake_vs.studies.dask_cluster import DaskConfig
+from drake_vs.studies.domain import DomainStudy
+from drake_vs.studies.robustness import RobustnessStudy
+
+
+@dc.dataclass
+class StudyFile:
+    """A convergence-domain study and/or a robustness study, and their Dask set-up."""
+
+    domain: DomainStudy | None = None
+    robustness: RobustnessStudy | None = None
+    dask: DaskConfig = dc.field(default_factory=DaskConfig)
+
+
+def load_study_file(*, filename: Path | None = None, data: list[str] | None = None
+                    ) -> StudyFile:
+    """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
+
+    Raises:
+        ConfigError: for a missing file, an unknown field, a wrong type, or no study.
+    """
+    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=data or [],
+                       what="study configuration")
+    if study.domain is None and study.robustness is None:
+        raise ConfigError("the study names no study: give domain: and/or robustness:")
+    return study
