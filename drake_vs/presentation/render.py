@@ -127,7 +127,7 @@ def method_diagram(method: str, estimator: str = "auto", *, arm: bool = False) -
     return make_diagram(scenario=scenario).diagram
 
 
-# The arm loop's diagram (issue 8): file stem → method, on its default estimator.
+# The arm loop's diagram: file stem → method, on its default estimator.
 ARM_DIAGRAMS = {"shortest-path-arm": "shortest-path"}
 
 
@@ -171,12 +171,13 @@ def render_overview_svg() -> str:
 
     from drake_vs.config import scenario_with
     from drake_vs.presentation import plots
+    from drake_vs.presentation.style import FIGURE_RC
     from drake_vs.simulate import run
 
-    matplotlib.rcParams["svg.hashsalt"] = "drake-vs"  # stable ids in the SVG
     figure = plots.overview(run(scenario=scenario_with(**OVERVIEW)))
     buffer = io.StringIO()
-    figure.savefig(buffer, format="svg", metadata={"Date": None})
+    with matplotlib.rc_context(FIGURE_RC):  # stable ids in the SVG
+        figure.savefig(buffer, format="svg", metadata={"Date": None})
     plots.plt.close(figure)
     head, _, tail = buffer.getvalue().partition("\n")
     return f"{head}\n{SIGNATURE_PREFIX}{overview_signature()} -->\n{tail}"

@@ -1,4 +1,4 @@
-"""Per-run plots (issue 7): the plotted data are the run's logs, and the files are images."""
+"""Per-run plots: the plotted data are the run's logs, and the files are images."""
 
 import subprocess
 import sys
