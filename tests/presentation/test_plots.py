@@ -65,7 +65,8 @@ def test_condition_number_of_ibvs_against_a_second_formulation(result):
         assert values[k] == pytest.approx(sigma[0] / sigma[-1], rel=1e-9)
     pbvs = run_task("pbvs", "general-motion", 10.0)
     assert plots.interaction_condition(pbvs) is None
-    assert "no interaction matrix" in plots.condition_number(pbvs).axes[0].texts[0].get_text()
+    assert plots.condition_number(pbvs).axes[0].texts[0].get_text() == (
+        "PBVS: no interaction matrix")
 
 
 def test_written_plots_are_valid_images(result, tmp_path):
@@ -93,3 +94,9 @@ def test_plot_command(tmp_path):
         bad = drake_vs("plot", "--task", "y-axis-rotation", "--amount", "20", *args)
         assert bad.returncode == 2
         assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_overview_is_titled_with_the_law_as_the_figures_name_it(result):
+    figure = plots.overview(result)
+    assert figure.get_suptitle() == (
+        f"IBVS, general-motion 40: {result.metrics.termination}")
