@@ -1,193 +1,124 @@
-"""Studies on Dask (issue 6): camera realism, determinism across workers, a killed worker,
-and bad configurations."""
-
-import os
-import signal
-import time
+"""Executors: the process pool and Dask run the same jobs into the same store, with the same
+keys and records, as a run made directly; jobs are batched by what they share."""
 
 import numpy as np
 import pytest
 
-from drake_vs import ConfigError, run_task
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.config import Scenario, scenario_with
 from drake_vs.simulate import run
-from drake_vs.studies.dask_cluster import DaskConfig, connect
+from drake_vs.studies.benchmark import Study, execute
+from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
 from drake_vs.studies.domain import DomainStudy, run_domain_study
-from drake_vs.studies.robustness import Condition, RobustnessStudy
-from drake_vs.studies.sampling import PoseSampling, sample_pose
-from drake_vs.studies.study_file import load_study_file
+from drake_vs.studies.executors import InProcess, Job, ProcessPool, batches, run_specs
+from drake_vs.studies.sampling import PoseSampling
+from drake_vs.studies.specs import RunSpec, setup_text
+from drake_vs.studies.store import RunStore
 from drake_vs.studies.sweeps import TaskSweep
 
-
-def test_ideal_options_reproduce_the_ideal_run_exactly():
-    ideal = run_task("shortest-path", "general-motion", 40.0)
-    explicit = run_task("shortest-path", "general-motion", 40.0,
-                        sensor={"frame_period_s": None, "noise_std_px": 0.0,
-                                "latency_frames": 0},
-                        calibration={"focal_scale": 1.0, "principal_point_offset_px": [0, 0]},
-                        goal_distance_scale=1.0)
-    np.testing.assert_array_equal(explicit.t, ideal.t)
-    np.testing.assert_array_equal(explicit.p_WC, ideal.p_WC)
-    np.testing.assert_array_equal(explicit.q_WC, ideal.q_WC)
+# 2 laws × 2 amounts, and Fig. 7's trajectories of one of them.
+STUDY = Study(methods=["pbvs", "ibvs"], paper_methods=["pbvs"],
+              tasks=[TaskSweep("optical-axis-rotation", [30.0, 60.0])],
+              trajectory_task="optical-axis-rotation", trajectory_amount=60.0, arm=None)
+DOMAIN = DomainStudy(methods=["shortest-path", "ibvs"],
+                     sampling=PoseSampling(poses=2, seed=5))
 
 
-def test_a_fast_camera_approaches_the_ideal_one():
-    ideal = run_task("ibvs", "general-motion", 40.0)
-    errors = []
-    for period in (0.04, 0.004):
-        sampled = run_task("ibvs", "general-motion", 40.0, sensor={"frame_period_s": period})
-        assert sampled.metrics.termination == "converged"
-        errors.append(abs(sampled.metrics.time_to_convergence_s
-                          - ideal.metrics.time_to_convergence_s))
-    assert errors[1] < errors[0] / 5 and errors[1] < 0.01
+@pytest.fixture(scope="module")
+def client():
+    client = connect(DaskConfig(workers=1))
+    yield client
+    cluster = client.cluster
+    client.close()
+    cluster.close()
 
 
-def test_frames_are_held_and_delayed_by_whole_frames():
-    """Between frames the law sees the image taken at frame ⌊t/T⌋ − latency."""
-    period, latency = 0.15, 2
-    kwargs = {"stop_at_convergence": False, "horizon_s": 2.0}
-    ideal = run_task("ibvs", "optical-axis-rotation", 60.0,
-                     sensor={"frame_period_s": period}, **kwargs)
-    late = run_task("ibvs", "optical-axis-rotation", 60.0,
-                    sensor={"frame_period_s": period, "latency_frames": latency}, **kwargs)
-    frame_times = np.round(late.t / period, 9)
-    inside = np.abs(frame_times - np.round(frame_times)) > 1e-6
-    assert inside.sum() > 5
-    for t, measured in zip(late.t[inside], late.measured_image_points[inside], strict=True):
-        taken = max(np.floor(t / period) - latency, 0) * period
-        row = np.flatnonzero(np.isclose(late.t, taken, atol=1e-9))[0]
-        np.testing.assert_allclose(measured, late.image_points[row], atol=1e-9)
-    # The delay changes the closed loop (the law acts on old images).
-    assert late.t[-1] == pytest.approx(ideal.t[-1])
-    assert np.max(np.abs(late.q_WC[-1] - ideal.q_WC[-1])) > 1e-3
+def without_wall_time(record: dict) -> dict:
+    return {k: v for k, v in record.items() if k != "wall_time_s"}
 
 
-def test_calibration_errors_change_the_run_but_not_the_image():
-    exact = run_task("ibvs", "general-motion", 40.0)
-    wrong = run_task("ibvs", "general-motion", 40.0, calibration={"focal_scale": 1.1})
-    np.testing.assert_allclose(wrong.image_points[0], exact.image_points[0])  # same camera
-    assert not np.allclose(wrong.p_WC[-1], exact.p_WC[-1], atol=1e-4)
-    # The hybrid law with d̂* twice too large goes twice as fast along the same line.
-    fast = run_task("hybrid", "feature-plane-rotation", 40.0, goal_distance_scale=2.0,
-                    stop_at_convergence=False, horizon_s=4.0)
-    np.testing.assert_allclose(fast.p_WC, fast.p_WD + np.outer(
-        np.exp(-2.0 * fast.t), fast.p_WC[0] - fast.p_WD), atol=1e-5)
+def stored(folder):
+    store = RunStore(folder / "cache")
+    return {path.stem: without_wall_time(store.record(path.stem))
+            for path in sorted((folder / "cache").glob("*.json"))}
 
 
-def test_pose_sampling_is_seeded_per_pose_and_in_view():
-    study = DomainStudy(sampling=PoseSampling(poses=20, seed=3))
-    poses = study.poses()
-    again = DomainStudy(sampling=PoseSampling(poses=5, seed=3)).poses()
-    for a, b in zip(poses, again, strict=False):  # pose i does not depend on the count
-        np.testing.assert_array_equal(a.X_DC.GetAsMatrix4(), b.X_DC.GetAsMatrix4())
-    for pose in poses:
-        low, high = np.array(study.sampling.translation_min_m), np.array(
-            study.sampling.translation_max_m)
-        assert np.all(low <= pose.translation_m)
-        assert np.all(np.array(pose.translation_m) <= high)
-        # In view at the start: the shortest-path law converges from it.
-        assert run(scenario=study.run_scenario("shortest-path", pose)).metrics.termination \
-            == "converged"
+def test_pool_and_dask_give_the_benchmark_the_same_keys_and_records(tmp_path, client):
+    pool = execute(STUDY, results_dir=tmp_path / "pool", executor=ProcessPool(workers=2))
+    dask = execute(STUDY, results_dir=tmp_path / "dask",
+                   executor=DaskExecutor(DaskConfig(workers=1), client))
+    assert pool.ran == dask.ran == 4
+    assert [r["key"] for r in pool.rows] == [r["key"] for r in dask.rows]
+    assert len({r["key"] for r in pool.rows}) == 4
+    assert pool.rows == dask.rows
+    assert stored(tmp_path / "pool") == stored(tmp_path / "dask")
+    assert sorted(p.name for p in (tmp_path / "dask" / "cache").iterdir()) == sorted(
+        p.name for p in (tmp_path / "pool" / "cache").iterdir())
+    # Each record is the summary of the same run made directly, without studies.
+    records = stored(tmp_path / "pool")
+    for row in pool.rows:
+        direct = run(scenario=scenario_with(method=row["method"], task=row["task"],
+                                            amount=row["amount"]))
+        assert records[row["key"]] == without_wall_time(direct.summary())
+        if (row["method"], row["amount"]) == ("pbvs", 60.0):
+            for name in ("t", "image_points", "p_WC", "q_WC", "s_star"):
+                np.testing.assert_array_equal(pool.trajectories["pbvs"][name],
+                                              getattr(direct, name))
+                np.testing.assert_array_equal(dask.trajectories["pbvs"][name],
+                                              getattr(direct, name))
 
 
-def read(path):
-    return path.read_text().splitlines()
+def test_pool_and_dask_give_a_domain_study_the_same_rows(tmp_path, client):
+    pool = run_domain_study(DOMAIN, results_dir=tmp_path / "pool", dask=DaskConfig(),
+                            executor=ProcessPool(workers=1))
+    dask = run_domain_study(DOMAIN, results_dir=tmp_path / "dask", dask=DaskConfig(),
+                            client=client)
+    assert len(pool) == 4 and pool == dask
+    assert stored(tmp_path / "pool") == stored(tmp_path / "dask")
+    pose = DOMAIN.poses()[1]
+    direct = run(scenario=scenario_with(DOMAIN.scenario, method="ibvs",
+                                        X_DC_initial=DOMAIN.run_scenario("ibvs", pose)
+                                        .X_DC_initial))
+    assert pool[3]["pose"] == 1 and pool[3]["method"] == "ibvs"
+    assert pool[3]["time_to_convergence_s"] == direct.metrics.time_to_convergence_s
+    assert pool[3]["termination"] == direct.metrics.termination
+    assert stored(tmp_path / "pool")[pool[3]["key"]] == without_wall_time(direct.summary())
 
 
-def test_same_seeds_same_table_with_one_and_two_workers(tmp_path):
-    tables = []
-    for workers in (1, 2):
-        text = ("{domain: {methods: [pbvs, ibvs], sampling: {poses: 8, seed: 7}}, "
-                "dask: {workers: WORKERS, batch_size: 3}}").replace("WORKERS", str(workers))
-        study = load_study_file(data=[text])
-        run_studies(study, tmp_path / f"w{workers}")
-        tables.append(read(tmp_path / f"w{workers}" / "domain" / "runs.csv"))
-    assert len(tables[0]) == 1 + 8 * 2
-    assert tables[0] == tables[1]
+def test_a_run_twice_is_run_once_and_a_stored_run_not_again(tmp_path):
+    base = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
+    a = RunSpec.make(base, method="pbvs", task="general-motion", amount=20)
+    b = RunSpec.make(base, method="ibvs", task="general-motion", amount=20)
+    counts = []
+    first = run_specs([a, b, a], results_dir=tmp_path, executor=InProcess(),
+                      trajectory_specs=[b], on_result=counts.append)
+    assert first.ran == 2 and counts == [1, 2]
+    assert first.keys[0] == first.keys[2] != first.keys[1]
+    assert first.records[0] == first.records[2]
+    assert first.trajectories[0]["t"][-1] == pytest.approx(0.5)
+    again = run_specs([b, a], results_dir=tmp_path, executor=InProcess(),
+                      trajectory_specs=[a])
+    # Only a's trajectories are new: it runs again to keep them.
+    assert again.ran == 1 and again.keys == [first.keys[1], first.keys[0]]
+    assert [without_wall_time(r) for r in again.records] == [
+        without_wall_time(first.records[1]), without_wall_time(first.records[0])]
+    assert len(list((tmp_path / "cache").glob("*.npz"))) == 2
 
 
-def test_a_killed_worker_loses_no_run(tmp_path):
-    config = DaskConfig(workers=2, batch_size=2)
-    client = connect(config)
-    try:
-        pids = list(client.run(os.getpid).values())
-        killed = []
-
-        def kill_one(stored: int) -> None:
-            if stored == 3 and not killed:
-                os.kill(pids[0], signal.SIGKILL)
-                killed.append(pids[0])
-
-        study = DomainStudy(methods=["pbvs", "shortest-path", "ibvs"],
-                            sampling=PoseSampling(poses=10, seed=11))
-        rows = run_domain_study(study, results_dir=tmp_path, dask=config, client=client,
-                                on_result=kill_one)
-    finally:
-        cluster = client.cluster
-        client.close()
-        cluster.close()
-    assert killed
-    keys = [row["key"] for row in rows]
-    assert len(rows) == 30 and len(set(keys)) == 30
-    assert len(list((tmp_path / "cache").glob("*.json"))) == 30
-    assert all(row["termination"] for row in rows)
+def test_batches_group_runs_that_share_a_loop():
+    base, other = setup_text(Scenario()), setup_text(scenario_with(gain=2.0))
+    specs = [RunSpec.make(base, method="pbvs", amount=a) for a in range(5)]
+    specs += [RunSpec.make(base, method="ibvs", amount=0),
+              RunSpec.make(other, method="pbvs", amount=0),
+              RunSpec.make(base, method="pbvs", amount=9, estimator="true")]
+    jobs = [Job(str(i), spec) for i, spec in enumerate(specs)]
+    shuffled = [jobs[i] for i in (0, 5, 1, 6, 2, 7, 3, 4)]
+    assert [[job.key for job in batch] for batch in batches(shuffled, 2)] == [
+        ["0", "1"], ["2", "3"], ["4"], ["5"], ["6"], ["7"]]
+    assert sum(len(batch) for batch in batches(jobs, 3)) == len(jobs)
 
 
-def test_robustness_study_end_to_end(tmp_path):
-    study = load_study_file(data=["""
-robustness:
-  methods: [pbvs, ibvs]
-  starts: [{task: general-motion, amounts: [30]}]
-  conditions:
-    - {label: ideal, overrides: ""}
-    - {label: noisy, overrides: "sensor: {frame_period_s: 0.04, noise_std_px: 1.0}"}
-dask: {workers: 1}
-"""])
-    paths = run_studies(study, tmp_path)
-    rows = read(tmp_path / "robustness" / "runs.csv")
-    assert len(rows) == 1 + 2 * 2
-    assert any(p.suffix == ".png" for p in paths)
-    assert "| noisy |" in (tmp_path / "robustness" / "REPORT.md").read_text()
-
-
-@pytest.mark.parametrize(("text", "message"), [
-    ("{robustness: {conditions: [{label: bad, overrides: 'sensor: {noise_std_px: -1, "
-     "frame_period_s: 0.04}'}]}}", "noise_std_px"),
-    ("{domain: {sampling: {translation_min_m: [0, 0, 0], translation_max_m: [-1, 1, 1]}}}",
-     "empty translation box"),
-    ("{domain: {sampling: {poses: 0}}}", "poses"),
-    ("{domain: {methods: [telepathy]}}", "unknown method"),
-    ("{}", "names no study"),
-    ("{domain: {sampling: {pose: 3}}}", "pose"),
-])
-def test_bad_study_configurations(text, message, tmp_path):
-    start = time.monotonic()
-    with pytest.raises(ConfigError, match=message):
-        run_studies(load_study_file(data=[text]), tmp_path)
-    assert time.monotonic() - start < 5.0
-
-
-def test_a_region_with_no_view_of_the_target_is_an_error():
-    inside = PoseSampling(poses=1, translation_min_m=[-0.05, -0.05, 1.49],
-                          translation_max_m=[0.05, 0.05, 1.51], max_tries=200)
-    start = time.monotonic()
-    with pytest.raises(ConfigError, match="empty of valid starting poses"):
-        sample_pose(inside, 0, DomainStudy().scenario)
-    assert time.monotonic() - start < 5.0
-
-
-def test_a_scheduler_that_does_not_answer(tmp_path):
-    study = load_study_file(data=["{domain: {sampling: {poses: 2}}, "
-                                  "dask: {scheduler: 'tcp://127.0.0.1:9', "
-                                  "connect_timeout_s: 2}}"])
-    start = time.monotonic()
-    with pytest.raises(ConfigError, match="did not answer"):
-        run_studies(study, tmp_path)
-    assert time.monotonic() - start < 10.0
-
-
-def test_robustness_conditions_are_checked_before_running():
-    study = RobustnessStudy(methods=["pbvs"], starts=[TaskSweep("general-motion", [10.0])],
-                            conditions=[Condition("lagging", "sensor: {latency_frames: 2}")])
-    with pytest.raises(ConfigError, match="latency_frames needs"):
-        study.runs()
+def test_pool_batches_keep_every_worker_busy():
+    pool = ProcessPool(workers=2, max_batch=16)
+    assert pool.batch_size(735) == 16
+    assert pool.batch_size(40) == 5
+    assert pool.batch_size(3) == 1

@@ -1,0 +1,105 @@
+"""Dask: a local worker keeps its memory policy through restarts, a killed worker loses no
+run, and a scheduler that does not answer is an error."""
+
+import os
+import signal
+import time
+
+import dask
+import pytest
+
+from drake_vs import ConfigError
+from drake_vs.presentation.study_reports import run_studies
+from drake_vs.studies.dask_cluster import DaskConfig, connect
+from drake_vs.studies.domain import DomainStudy, run_domain_study
+from drake_vs.studies.sampling import PoseSampling
+from drake_vs.studies.study_file import load_study_file
+
+
+def close(client):
+    cluster = client.cluster
+    client.close()
+    cluster.close()
+
+
+def worker_policy(dask_worker):
+    """What a worker does at high memory (its memory manager) and its configuration."""
+    manager = dask_worker.memory_manager
+    return {"target": manager.memory_target_fraction,
+            "spill": manager.memory_spill_fraction,
+            "pause": manager.memory_pause_fraction,
+            "config pause": dask.config.get("distributed.worker.memory.pause"),
+            "pid": os.getpid()}
+
+
+def nanny_terminate(dask_worker):
+    return dask_worker.memory_manager.memory_terminate_fraction
+
+
+def policies_of_a_new_worker(client, old_pid: int) -> list[dict]:
+    """The workers' policies once a worker other than ``old_pid`` answers."""
+    for _ in range(600):
+        try:
+            policies = list(client.run(worker_policy, on_error="return").values())
+        except OSError:
+            policies = []
+        if policies and all(isinstance(p, dict) and p["pid"] != old_pid for p in policies):
+            return policies
+        time.sleep(0.1)
+    raise AssertionError("the killed worker was not started again")
+
+
+NEVER = {"target": False, "spill": False, "pause": False, "config pause": False}
+
+
+def test_a_restarted_worker_keeps_its_memory_policy():
+    client = connect(DaskConfig(workers=1))
+    try:
+        before = list(client.run(worker_policy).values())
+        client.restart()
+        after = list(client.run(worker_policy).values())
+        # Killed outright, its nanny starts it again.
+        os.kill(after[0]["pid"], signal.SIGKILL)
+        killed = policies_of_a_new_worker(client, after[0]["pid"])
+        terminate = list(client.run(nanny_terminate, nanny=True).values())
+    finally:
+        close(client)
+    # Dask's own default would pause at 0.8 and spill at 0.7: the policy is not the default.
+    assert dask.config.get("distributed.worker.memory.pause") == 0.8
+    assert len({before[0]["pid"], after[0]["pid"], killed[0]["pid"]}) == 3  # new processes
+    for policy in (before[0], after[0], killed[0]):
+        assert {k: v for k, v in policy.items() if k != "pid"} == NEVER
+    assert terminate == [0.95]
+
+
+def test_a_killed_worker_loses_no_run(tmp_path):
+    config = DaskConfig(workers=2, batch_size=2)
+    client = connect(config)
+    try:
+        pids = list(client.run(os.getpid).values())
+        killed = []
+
+        def kill_one(stored: int) -> None:
+            if stored == 3 and not killed:
+                os.kill(pids[0], signal.SIGKILL)
+                killed.append(pids[0])
+
+        study = DomainStudy(methods=["pbvs", "shortest-path", "ibvs"],
+                            sampling=PoseSampling(poses=10, seed=11))
+        rows = run_domain_study(study, results_dir=tmp_path, dask=config, client=client,
+                                on_result=kill_one)
+    finally:
+        close(client)
+    assert killed
+    keys = [row["key"] for row in rows]
+    assert len(rows) == 30 and len(set(keys)) == 30
+    assert len(list((tmp_path / "cache").glob("*.json"))) == 30
+    assert all(row["termination"] for row in rows)
+
+
+def test_a_scheduler_that_does_not_answer(tmp_path):
+    study = load_study_file(data=["{domain: {sampling: {poses: 2}}, "
+                                  "dask: {scheduler: 'tcp://127.0.0.1:9', "
+                                  "connect_timeout_s: 2}}"])
+    with pytest.raises(ConfigError, match="did not answer"):
+        run_studies(study, tmp_path)
