@@ -1,4 +1,4 @@
-"""Wall time of the full default reproduction (issue 5), from an empty cache, with 1 and 2
+"""Wall time of the full default reproduction, from an empty cache, with 1 and 2
 worker processes, and of a second call that only re-plots.
 
 Run:  python benchmarks/bench_reproduce.py [--workers 1 2] [--with-arm]

@@ -1,4 +1,4 @@
-"""Throughput of a convergence-domain study on Dask (issue 6): runs per second with 1 and 2
+"""Throughput of a convergence-domain study on Dask: runs per second with 1 and 2
 LocalCluster workers, from an empty cache (cluster start-up included).
 
 Run:  python benchmarks/bench_study.py [--poses 100] [--workers 1 2]
@@ -9,7 +9,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_vs.presentation.study_reports import load_study_file, run_studies
+from drake_vs.presentation.study_reports import run_studies
+from drake_vs.studies.study_file import load_study_file
 
 
 def main() -> None:

@@ -1,5 +1,5 @@
 """The default convergence-domain study: 1,500 random starting poses × every law (10,500 runs)
-on Dask, with the finite image plane (drake_vs/domain.py documents the distribution).
+on Dask, with the finite image plane (drake_vs/studies/sampling.py documents the distribution).
 
 Run:  python experiments/convergence_domain_study.py [--out results] [--scheduler ADDRESS]
       [--workers N] [--set YAML]

@@ -1,6 +1,6 @@
 """The default robustness study: every law from the benchmark's starting poses under pixel
 noise, frame rates, latency, calibration errors and a wrong goal-distance estimate, on Dask
-(drake_vs/robustness.py lists the conditions).
+(drake_vs/studies/robustness.py lists the conditions).
 
 Run:  python experiments/robustness_study.py [--out results] [--scheduler ADDRESS]
       [--workers N] [--set YAML]

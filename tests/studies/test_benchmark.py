@@ -1,5 +1,5 @@
-"""The benchmark (issue 5): a reduced sweep end to end, the cache, resuming after a kill,
-and findings computed from the table."""
+"""The benchmark study (Gans, Hutchinson & Corke 2003): a reduced sweep end to end, the
+run store, resuming after a kill, and findings computed from the table."""
 
 import copy
 import csv

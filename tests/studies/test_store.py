@@ -10,7 +10,7 @@ import pytest
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import PACKAGE_ROOT, RunStore, code_fingerprint, run_key
 
-SPEC = RunSpec.make("method: pbvs\n", method="ibvs", task="general-motion", amount=30)
+RUN = RunSpec.make("method: pbvs\n", method="ibvs", task="general-motion", amount=30)
 
 
 @pytest.fixture
@@ -38,10 +38,10 @@ def test_a_copy_of_the_package_has_its_fingerprint(package):
 ])
 def test_presenting_code_keeps_the_cache_valid(package, tmp_path, edit):
     store = RunStore(tmp_path / "cache")
-    before = run_key(SPEC, code_fingerprint(root=package))
+    before = run_key(RUN, code_fingerprint(root=package))
     store.write(before, {"termination": "converged"})
     edit(package)
-    after = run_key(SPEC, code_fingerprint(root=package))
+    after = run_key(RUN, code_fingerprint(root=package))
     assert after == before
     assert store.has(after)
 
@@ -55,10 +55,10 @@ def test_presenting_code_keeps_the_cache_valid(package, tmp_path, edit):
 ])
 def test_simulating_code_makes_the_cache_stale(package, tmp_path, edit):
     store = RunStore(tmp_path / "cache")
-    before = run_key(SPEC, code_fingerprint(root=package))
+    before = run_key(RUN, code_fingerprint(root=package))
     store.write(before, {"termination": "converged"})
     edit(package)
-    after = run_key(SPEC, code_fingerprint(root=package))
+    after = run_key(RUN, code_fingerprint(root=package))
     assert after != before
     assert not store.has(after)
 
@@ -66,7 +66,7 @@ def test_simulating_code_makes_the_cache_stale(package, tmp_path, edit):
 def test_the_key_covers_the_set_up_and_every_change():
     fingerprint = code_fingerprint()
     keys = {run_key(spec, fingerprint) for spec in [
-        SPEC,
+        RUN,
         RunSpec.make("method: pbvs\ngain: 2.0\n", method="ibvs", task="general-motion",
                      amount=30),
         RunSpec.make("method: pbvs\n", method="pbvs", task="general-motion", amount=30),
@@ -80,8 +80,8 @@ def test_the_key_covers_the_set_up_and_every_change():
     # The same run written another way is the same spec: the key does not see the order
     # of the changes, nor an amount given as a whole number.
     same = RunSpec.make("method: pbvs\n", amount=30.0, task="general-motion", method="ibvs")
-    assert run_key(same, fingerprint) == run_key(SPEC, fingerprint)
-    assert run_key(SPEC, fingerprint) != run_key(SPEC, "another fingerprint")
+    assert run_key(same, fingerprint) == run_key(RUN, fingerprint)
+    assert run_key(RUN, fingerprint) != run_key(RUN, "another fingerprint")
 
 
 def test_records_and_trajectories_round_trip(tmp_path):
