@@ -44,8 +44,9 @@ class DaskConfig:
     # Seconds to wait for the scheduler (and the local cluster) to answer.
     connect_timeout_s: float = 10.0
     # Memory of each LocalCluster worker; its nanny restarts a worker that goes above 95 %
-    # of it (its batch then runs again elsewhere). A worker's memory stays flat from run to
-    # run (about 250 MB with pydrake loaded): the limit only stops a runaway run.
+    # of it (its batch then runs again). A worker's memory no longer grows from run to run
+    # (each loop is built once and reused; about 160 MB with pydrake loaded), so the limit
+    # only stops a runaway run.
     worker_memory_limit: str = "2GiB"
 
     def validate(self) -> None:
