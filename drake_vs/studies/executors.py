@@ -20,6 +20,7 @@ from typing import Protocol
 import numpy as np
 from tqdm import tqdm
 
+from drake_vs.diagram import check_buildable
 from drake_vs.simulate import run
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import RunStore, code_fingerprint, run_key
@@ -97,6 +98,8 @@ class ProcessPool:
         return self.workers or os.cpu_count() or 1
 
     def batch_size(self, jobs: int) -> int:
+        if self.processes() == 1:  # in this process: every run stored as it ends
+            return 1
         return max(1, min(self.max_batch, jobs // (4 * self.processes())))
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
@@ -106,10 +109,15 @@ class ProcessPool:
         with ProcessPoolExecutor(max_workers=self.processes(),
                                  mp_context=get_context("spawn")) as pool:
             pending = {pool.submit(run_batch, batch) for batch in work}
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for future in done:
-                    on_batch(future.result())
+            try:
+                while pending:
+                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        on_batch(future.result())
+            except BaseException:  # a failed run or an interrupt: drop the batches not begun
+                for future in pending:
+                    future.cancel()
+                raise
 
 
 @dc.dataclass
@@ -127,6 +135,9 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
               on_result: Callable[[int], None] | None = None) -> Outcome:
     """Run every spec not in the store ``results_dir/cache`` on ``executor``; their records.
 
+    Every loop the missing runs need (a set-up, law and estimator) is checked buildable
+    (drake_vs.diagram.check_buildable) before any of them runs.
+
     Args:
         specs: the runs (a run given twice is run once).
         results_dir: the study's folder; its runs are stored in ``cache`` below it.
@@ -134,6 +145,9 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         label: the progress bar's label.
         trajectory_specs: runs whose trajectories are kept too (they need not be in specs).
         on_result: called with the number of runs stored so far, after each one.
+
+    Raises:
+        ConfigError: when a loop cannot be built (nothing runs).
     """
     store = RunStore(Path(results_dir) / "cache")
     store.clean()
@@ -146,6 +160,8 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         key = run_key(spec, fingerprint)
         jobs[key] = Job(key, spec, trajectory=True)
     missing = [job for job in jobs.values() if not store.has(job.key, trajectory=job.trajectory)]
+    for group in batches(missing, 1 + len(missing)):  # each loop to build, before any runs
+        check_buildable(group[0].spec.scenario())
     stored = 0
     with tqdm(total=len(jobs), initial=len(jobs) - len(missing), desc=label, unit="run",
               disable=None, dynamic_ncols=True) as progress:

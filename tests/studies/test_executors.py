@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from drake_vs.config import Scenario, scenario_with
+from drake_vs.errors import ConfigError
 from drake_vs.simulate import run
 from drake_vs.studies.benchmark import Study, execute
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
@@ -122,3 +123,16 @@ def test_pool_batches_keep_every_worker_busy():
     assert pool.batch_size(735) == 16
     assert pool.batch_size(40) == 5
     assert pool.batch_size(3) == 1
+
+
+def test_a_loop_that_cannot_be_built_stops_the_study_before_any_run(tmp_path):
+    # The goal camera, turned 60° about y, sees the target's left edge from behind: IBVS's
+    # goal image does not exist, PBVS's goal pose does.
+    base = setup_text(scenario_with(
+        target={"points_O": [[1, 0.1, 0], [-1, 0.1, 0], [-1, -0.1, 0], [1, -0.1, 0]]},
+        X_OD={"translation": [0.0, 0.0, -1.5],
+              "rotation": {"_tag": "!Rpy", "deg": [0.0, 60.0, 0.0]}}))
+    specs = [RunSpec.make(base, method="pbvs"), RunSpec.make(base, method="ibvs")]
+    with pytest.raises(ConfigError, match="ibvs: the goal pose must see every target point"):
+        run_specs(specs, results_dir=tmp_path, executor=InProcess())
+    assert not list((tmp_path / "cache").iterdir())
