@@ -1,17 +1,11 @@
-"""The benchmark report, REPORT.md: the set-up, the paper's findings as checked in
-``findings``, and a table per task.
-
-``findings`` and ``Finding`` are importable from here too, for the callers that predate
-``presentation.findings``.
-"""
+"""The benchmark report, REPORT.md: the set-up, the paper's findings as checked by
+``presentation.findings``, and a table per task."""
 
 from pydrake.common.yaml import yaml_dump_typed
 
-from drake_vs.presentation.findings import Finding, findings
+from drake_vs.presentation.findings import Finding
 from drake_vs.presentation.style import law_name
 from drake_vs.studies.benchmark import Study
-
-__all__ = ["Finding", "findings", "report_markdown"]
 
 
 def _cell(row: dict) -> str:

@@ -13,7 +13,8 @@ from drake_vs.config import ConfigError
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.arm_report import arm_figure, arm_section
 from drake_vs.presentation.figures import FIGURES, task_figure, trajectory_figure
-from drake_vs.presentation.report import findings, report_markdown
+from drake_vs.presentation.findings import findings
+from drake_vs.presentation.report import report_markdown
 from drake_vs.studies.arm import ArmResults, run_arm_study
 from drake_vs.studies.benchmark import Study, StudyResults, execute
 from drake_vs.studies.sweeps import TaskSweep
