@@ -1,4 +1,4 @@
-"""The sampled, noisy camera option of CameraProjection."""
+"""The camera's realism options: frames, latency, pixel noise and calibration errors."""
 
 import numpy as np
 import pytest
@@ -72,3 +72,58 @@ def test_closed_loop_with_noise_still_converges(method):
     assert result.metrics.termination == "converged"
     assert result.integrator_steps < 2000
     assert not np.allclose(result.measured_image_points, result.image_points)
+
+
+def test_ideal_options_reproduce_the_ideal_run_exactly():
+    ideal = run_task("shortest-path", "general-motion", 40.0)
+    explicit = run_task("shortest-path", "general-motion", 40.0,
+                        sensor={"frame_period_s": None, "noise_std_px": 0.0,
+                                "latency_frames": 0},
+                        calibration={"focal_scale": 1.0, "principal_point_offset_px": [0, 0]},
+                        goal_distance_scale=1.0)
+    np.testing.assert_array_equal(explicit.t, ideal.t)
+    np.testing.assert_array_equal(explicit.p_WC, ideal.p_WC)
+    np.testing.assert_array_equal(explicit.q_WC, ideal.q_WC)
+
+
+def test_a_fast_camera_approaches_the_ideal_one():
+    ideal = run_task("ibvs", "general-motion", 40.0)
+    errors = []
+    for period in (0.04, 0.004):
+        sampled = run_task("ibvs", "general-motion", 40.0, sensor={"frame_period_s": period})
+        assert sampled.metrics.termination == "converged"
+        errors.append(abs(sampled.metrics.time_to_convergence_s
+                          - ideal.metrics.time_to_convergence_s))
+    assert errors[1] < errors[0] / 5 and errors[1] < 0.01
+
+
+def test_frames_are_held_and_delayed_by_whole_frames():
+    """Between frames the law sees the image taken at frame ⌊t/T⌋ − latency."""
+    period, latency = 0.15, 2
+    kwargs = {"stop_at_convergence": False, "horizon_s": 2.0}
+    ideal = run_task("ibvs", "optical-axis-rotation", 60.0,
+                     sensor={"frame_period_s": period}, **kwargs)
+    late = run_task("ibvs", "optical-axis-rotation", 60.0,
+                    sensor={"frame_period_s": period, "latency_frames": latency}, **kwargs)
+    frame_times = np.round(late.t / period, 9)
+    inside = np.abs(frame_times - np.round(frame_times)) > 1e-6
+    assert inside.sum() > 5
+    for t, measured in zip(late.t[inside], late.measured_image_points[inside], strict=True):
+        taken = max(np.floor(t / period) - latency, 0) * period
+        row = np.flatnonzero(np.isclose(late.t, taken, atol=1e-9))[0]
+        np.testing.assert_allclose(measured, late.image_points[row], atol=1e-9)
+    # The delay changes the closed loop (the law acts on old images).
+    assert late.t[-1] == pytest.approx(ideal.t[-1])
+    assert np.max(np.abs(late.q_WC[-1] - ideal.q_WC[-1])) > 1e-3
+
+
+def test_calibration_errors_change_the_run_but_not_the_image():
+    exact = run_task("ibvs", "general-motion", 40.0)
+    wrong = run_task("ibvs", "general-motion", 40.0, calibration={"focal_scale": 1.1})
+    np.testing.assert_allclose(wrong.image_points[0], exact.image_points[0])  # same camera
+    assert not np.allclose(wrong.p_WC[-1], exact.p_WC[-1], atol=1e-4)
+    # The hybrid law with d̂* twice too large goes twice as fast along the same line.
+    fast = run_task("hybrid", "feature-plane-rotation", 40.0, goal_distance_scale=2.0,
+                    stop_at_convergence=False, horizon_s=4.0)
+    np.testing.assert_allclose(fast.p_WC, fast.p_WD + np.outer(
+        np.exp(-2.0 * fast.t), fast.p_WC[0] - fast.p_WD), atol=1e-5)
