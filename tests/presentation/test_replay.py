@@ -10,7 +10,7 @@ from html.parser import HTMLParser
 import matplotlib.image
 import numpy as np
 import pytest
-from meshcat_html import commands
+from support.meshcat_html import commands
 
 from drake_vs import run_task
 from drake_vs.presentation.replay import TARGET_COLOUR, replay_html, write_replay

@@ -8,7 +8,7 @@ import re
 
 import numpy as np
 import pytest
-from meshcat_html import commands
+from support.meshcat_html import commands
 
 from drake_vs import run_task
 from drake_vs.cli import main
