@@ -170,24 +170,31 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
     return "\n".join(lines)
 
 
+def _write_study(folder: Path, rows: list[dict], columns: list[str], figures_of, report_of
+                 ) -> list[Path]:
+    """A study's runs.csv, figures and REPORT.md in ``folder``; the paths written."""
+    write_text_atomically(folder / "runs.csv", columns_csv(rows, columns))
+    figures = figures_of(rows, folder / "figures")
+    write_text_atomically(folder / "REPORT.md", report_of(rows, figures))
+    return [folder / "runs.csv", folder / "REPORT.md", *figures]
+
+
 def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
     """Run the file's studies; write each one's runs.csv, figures and REPORT.md."""
     written = []
-    if study.domain is not None:
+    if (domain := study.domain) is not None:
         folder = Path(out) / "domain"
-        rows = run_domain_study(study.domain, results_dir=folder, dask=study.dask,
-                                client=client)
-        write_text_atomically(folder / "runs.csv", columns_csv(rows, DOMAIN_COLUMNS))
-        figures = domain_figures(study.domain, rows, folder / "figures")
-        write_text_atomically(folder / "REPORT.md", domain_report(study.domain, rows, figures))
-        written += [folder / "runs.csv", folder / "REPORT.md", *figures]
-    if study.robustness is not None:
+        rows = run_domain_study(domain, results_dir=folder, dask=study.dask, client=client)
+        written += _write_study(
+            folder, rows, DOMAIN_COLUMNS,
+            lambda rows, figures: domain_figures(domain, rows, figures),
+            lambda rows, figures: domain_report(domain, rows, figures))
+    if (robustness := study.robustness) is not None:
         folder = Path(out) / "robustness"
-        rows = run_robustness_study(study.robustness, results_dir=folder, dask=study.dask,
+        rows = run_robustness_study(robustness, results_dir=folder, dask=study.dask,
                                     client=client)
-        write_text_atomically(folder / "runs.csv", columns_csv(rows, ROBUSTNESS_COLUMNS))
-        figures = robustness_figures(study.robustness, rows, folder / "figures")
-        write_text_atomically(folder / "REPORT.md",
-                              robustness_report(study.robustness, rows, figures))
-        written += [folder / "runs.csv", folder / "REPORT.md", *figures]
+        written += _write_study(
+            folder, rows, ROBUSTNESS_COLUMNS,
+            lambda rows, figures: robustness_figures(robustness, rows, figures),
+            lambda rows, figures: robustness_report(robustness, rows, figures))
     return written
