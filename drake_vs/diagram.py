@@ -23,11 +23,11 @@ from pydrake.systems.primitives import (
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
 from drake_vs.config import Scenario
-from drake_vs.controllers import CONTROLLERS
+from drake_vs.controllers import CONTROLLERS, goal_image_px
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
 from drake_vs.kinematics import CameraKinematics
-from drake_vs.projection import CameraProjection, points_in_camera, project
+from drake_vs.projection import CameraProjection
 from drake_vs.tasks import initial_pose
 
 # The target frame is the world frame in the standard set-up (SPEC §2).
@@ -96,12 +96,6 @@ class ServoLoop:
             context = stage.GetMyMutableContextFromRoot(root_context)
             state = context.get_mutable_discrete_state_vector()
             state.SetFromVector(np.tile(value, state.size() // len(value)))
-
-
-def goal_image(scenario: Scenario, X_WD: RigidTransform) -> np.ndarray:
-    """s*: the target's projection at the goal pose (SPEC §3), pixels (2N,)."""
-    X_DO = X_WD.InvertAndCompose(X_WO)
-    return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
 
 
 def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem | None, str]:
@@ -193,7 +187,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         ConfigError: when the law or the arm cannot serve the scenario.
     """
     X_WD = X_WO @ scenario.goal_pose()
-    s_star = goal_image(scenario, X_WD)
+    s_star = goal_image_px(scenario)
     controller = make_controller(scenario)
     builder = DiagramBuilder()
     kinematics, arm = _add_kinematics(builder, scenario, X_WD)
