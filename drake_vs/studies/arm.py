@@ -133,8 +133,6 @@ def run_arm_study(arm_study: ArmStudy, study: Sweeps, *, results_dir: Path,
     sweeps = arm_study.sweep_specs(study)
     poses = arm_study.poses(study)
     randoms = arm_study.pose_specs(study, poses)
-    for spec in {spec.grouping()[1]: spec for spec in sweeps}.values():  # one per law
-        spec.scenario().validate()
     outcome = run_specs(sweeps + randoms, results_dir=results_dir,
                         executor=executor or ProcessPool(study.workers), label="arm runs")
     labels = [{"set": "sweep", "pose": None, "rotation_deg": None, "distance_m": None}

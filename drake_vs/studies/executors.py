@@ -135,8 +135,8 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
               on_result: Callable[[int], None] | None = None) -> Outcome:
     """Run every spec not in the store ``results_dir/cache`` on ``executor``; their records.
 
-    Every loop the missing runs need (a set-up, law and estimator) is checked buildable
-    (drake_vs.diagram.check_buildable) before any of them runs.
+    Every loop the missing runs need (a set-up, law and estimator) is checked, its fields
+    and what building it needs (drake_vs.diagram.check_buildable), before any of them runs.
 
     Args:
         specs: the runs (a run given twice is run once).
@@ -147,21 +147,24 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         on_result: called with the number of runs stored so far, after each one.
 
     Raises:
-        ConfigError: when a loop cannot be built (nothing runs).
+        ConfigError: when a loop is invalid or cannot be built (nothing runs).
     """
     store = RunStore(Path(results_dir) / "cache")
     store.clean()
     fingerprint = code_fingerprint()
     trajectory_specs = list(trajectory_specs)
     jobs: dict[str, Job] = {}
-    for spec in specs:
-        jobs.setdefault(run_key(spec, fingerprint), Job(run_key(spec, fingerprint), spec))
+    keys = [run_key(spec, fingerprint) for spec in specs]
+    for key, spec in zip(keys, specs, strict=True):
+        jobs.setdefault(key, Job(key, spec))
     for spec in trajectory_specs:
         key = run_key(spec, fingerprint)
         jobs[key] = Job(key, spec, trajectory=True)
     missing = [job for job in jobs.values() if not store.has(job.key, trajectory=job.trajectory)]
     for group in batches(missing, 1 + len(missing)):  # each loop to build, before any runs
-        check_buildable(group[0].spec.scenario())
+        scenario = group[0].spec.scenario()
+        scenario.validate()
+        check_buildable(scenario)
     stored = 0
     with tqdm(total=len(jobs), initial=len(jobs) - len(missing), desc=label, unit="run",
               disable=None, dynamic_ncols=True) as progress:
@@ -177,7 +180,6 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
 
         if missing:
             executor.run(batches(missing, executor.batch_size(len(missing))), keep)
-    keys = [run_key(spec, fingerprint) for spec in specs]
     return Outcome(keys, [store.record(key) for key in keys],
                    [store.trajectory(run_key(spec, fingerprint)) for spec in trajectory_specs],
                    len(missing))
