@@ -69,6 +69,17 @@ class RunSpec:
                 changes["X_DC_initial"])))
         return dc.replace(copy.deepcopy(parse_setup(self.base)), **changes)
 
+    def files_read(self) -> list[str]:
+        """The files the run reads, as its set-up names them: every path field of the
+        Scenario (only ``arm.model_file``; None reads the bundled model, which is part of
+        the package). A per-run field is never a path.
+
+        Raises:
+            RuntimeError, ValueError: for a set-up that does not parse.
+        """
+        arm = parse_setup(self.base).arm
+        return [arm.model_file] if arm is not None and arm.model_file else []
+
     def grouping(self) -> tuple[str, str | None, str | None]:
         """What runs share when one built loop can serve them: set-up, law and estimator."""
         changes = json.loads(self.changes)

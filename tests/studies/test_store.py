@@ -2,11 +2,15 @@
 records and trajectories are written whole."""
 
 import json
+import os
 import shutil
+import subprocess
+import time
 
 import numpy as np
 import pytest
 
+from drake_vs.files import LEFTOVER_AGE_S, host_name
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import PACKAGE_ROOT, RunStore, code_fingerprint, run_key
 
@@ -35,6 +39,8 @@ def test_a_copy_of_the_package_has_its_fingerprint(package):
     lambda root: append(root / "cli.py", "\n# a new command\n"),
     lambda root: append(root / "api.py", "\n# a new entry point\n"),
     lambda root: (root / "control" / "__pycache__").mkdir(),
+    lambda root: (root / "control" / "pbvs.cpython-311.pyc").write_bytes(b"\x00"),
+    lambda root: (root / "presentation" / "colours.yaml").write_text("pbvs: red\n"),
 ])
 def test_presenting_code_keeps_the_cache_valid(package, tmp_path, edit):
     store = RunStore(tmp_path / "cache")
@@ -51,6 +57,9 @@ def test_presenting_code_keeps_the_cache_valid(package, tmp_path, edit):
     lambda root: append(root / "simulate.py", "\n"),
     lambda root: append(root / "models" / "puma560.urdf", "\n<!-- a changed arm -->\n"),
     lambda root: (root / "control" / "new_law.py").write_text("X = 1\n"),
+    lambda root: (root / "models" / "gains.yaml").write_text("gain: 2.0\n"),
+    lambda root: (root / "arm" / "table.csv").write_text("q1,q2\n0,1\n"),
+    lambda root: (root / "py.typed").write_text(""),
     lambda root: (root / "control" / "pbvs.py").rename(root / "control" / "pbvs_law.py"),
 ])
 def test_simulating_code_makes_the_cache_stale(package, tmp_path, edit):
@@ -94,7 +103,8 @@ def test_records_and_trajectories_round_trip(tmp_path):
     assert store.has("k2", trajectory=True)
     assert not store.has("k3")
     assert store.record("k1") == summary
-    assert json.loads((tmp_path / "cache" / "k2.json").read_text()) == summary
+    on_disk = json.loads((tmp_path / "cache" / "k2.json").read_text())
+    assert on_disk["summary"] == summary and on_disk["key"] == "k2"
     loaded = store.trajectory("k2")
     assert sorted(loaded) == ["p_WC", "t"]
     for name, values in arrays.items():
@@ -104,13 +114,27 @@ def test_records_and_trajectories_round_trip(tmp_path):
 
 
 def test_clean_removes_only_the_leftovers_of_killed_writes(tmp_path):
+    """Dead writers' temporary files go; a live one's, a young unmarked one and a user's
+    dot-file stay (concurrent writers: tests/studies/test_store_faults.py)."""
     store = RunStore(tmp_path / "cache")
     store.write("k1", {"termination": "horizon"})
-    (tmp_path / "cache" / ".k2.json.abc123").write_text('{"termin')
-    (tmp_path / "cache" / ".k3.npz.def456").write_bytes(b"PK")
-    assert store.clean() == 2
-    assert [p.name for p in (tmp_path / "cache").iterdir()] == ["k1.json"]
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    cache = tmp_path / "cache"
+    (cache / f".k2.json~{host_name()}~{dead.pid}~abc123").write_text('{"termin')
+    (cache / f".k3.npz~{host_name()}~{dead.pid}~def456").write_bytes(b"PK")
+    old = cache / ".k5.json.abcd1234"  # the earlier unmarked name, from hours ago
+    old.write_text("{")
+    os.utime(old, (time.time() - 2 * LEFTOVER_AGE_S,) * 2)
+    (cache / ".k6.json.abcd1234").write_text("{")  # unmarked and young: perhaps live
+    (cache / f".k7.json~{host_name()}~{os.getpid()}~xyz").write_text("{")  # this process
+    (cache / ".nfs000001").write_text("")  # not ours
+    assert store.clean() == 3
+    assert sorted(p.name for p in cache.iterdir()) == sorted([
+        f".k7.json~{host_name()}~{os.getpid()}~xyz", ".k6.json.abcd1234", ".nfs000001",
+        "k1.json"])
     assert not store.has("k2")
     with pytest.raises(ValueError):
         store.write("k4", {"time_to_convergence_s": float("nan")})  # NaN is not JSON
     assert not store.has("k4")
+    assert not (cache / "k4.npz").exists()
