@@ -237,17 +237,24 @@ def _command_study(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit status (2 for bad input)."""
-    args = _parser().parse_args(argv)
-    command = {"run": _command_run, "diagrams": _command_diagrams,
-               "showcase": _command_showcase, "reproduce": _command_reproduce,
-               "experiment": _command_experiment, "study": _command_study,
-               "plot": _command_plot, "replay": _command_replay}[args.command]
+    """Entry point; returns the exit status (2 for bad input, 130 for Ctrl-C)."""
     try:
-        return command(args)
-    except (ConfigError, RenderError, OSError) as error:
-        print(f"drake-vs: error: {error}", file=sys.stderr)
-        return 2
+        args = _parser().parse_args(argv)
+        command = {"run": _command_run, "diagrams": _command_diagrams,
+                   "showcase": _command_showcase, "reproduce": _command_reproduce,
+                   "experiment": _command_experiment, "study": _command_study,
+                   "plot": _command_plot, "replay": _command_replay}[args.command]
+        try:
+            return command(args)
+        except (ConfigError, RenderError, OSError) as error:
+            print(f"drake-vs: error: {error}", file=sys.stderr)
+            return 2
+    except KeyboardInterrupt:  # every file is written atomically: nothing is half-written
+        import signal
+
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this ends
+        print("drake-vs: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

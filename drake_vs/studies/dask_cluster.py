@@ -4,20 +4,35 @@ With no scheduler address a ``LocalCluster`` of worker processes starts on this 
 (loopback only, no dashboard); with an address the same code runs on that cluster. Batches
 of runs go to the workers as Dask tasks; each finished run is written to the study's run
 store as its batch arrives, so a lost worker costs only its batch, which Dask runs again
-elsewhere, and a stopped study resumes where it was.
+elsewhere, and a stopped study resumes where it was. A study whose batches stop finishing
+says so (drake_vs.studies.watchdog), naming what the scheduler reports of its workers.
 """
 
 import dataclasses as dc
 import logging
+import math
 import os
+import signal
+import threading
 from collections.abc import Callable
+from concurrent.futures import CancelledError
 
 import dask
-from dask.distributed import Client, LocalCluster, as_completed
+from dask.distributed import Client, LocalCluster, WorkerPlugin, wait
 from dask.utils import parse_bytes
+from distributed.comm import registry
+from distributed.comm.addressing import parse_host_port
+from distributed.scheduler import KilledWorker
 
 from drake_vs.errors import ConfigError
 from drake_vs.studies.executors import Job, Result, run_batch
+from drake_vs.studies.watchdog import (
+    STALL_WARNING_S,
+    StallPolicy,
+    StudyStoppedError,
+    Watchdog,
+    sigint_ignored,
+)
 
 # A LocalCluster worker's memory policy: never spill (a run's result is a small record, there
 # is nothing worth writing to disk), never pause (a paused worker would hold its batch), and
@@ -29,6 +44,40 @@ MEMORY_POLICY = {
     "distributed.worker.memory.pause": False,
     "distributed.worker.memory.terminate": 0.95,
 }
+
+
+ADDRESS_FORMS = "tcp://host:port, tls://host:port, host:port or inproc://..."
+
+
+def check_address(address: object) -> None:
+    """Raise ConfigError unless ``address`` is a scheduler address distributed accepts."""
+    bad = f"dask.scheduler: {address!r} is not a scheduler address; expected {ADDRESS_FORMS}"
+    if not isinstance(address, str) or not address.strip() or address != address.strip():
+        raise ConfigError(bad)
+    scheme, sep, location = address.rpartition("://")
+    if sep and scheme not in registry.backends:
+        raise ConfigError(f"{bad} (no scheme {scheme!r}; Dask knows "
+                          f"{', '.join(sorted(registry.backends))})")
+    if scheme == "inproc":
+        if not location:
+            raise ConfigError(bad)
+        return
+    try:
+        host, port = parse_host_port(location)
+    except (ValueError, TypeError):
+        raise ConfigError(bad) from None
+    if not host or not 0 < port < 65536 or "/" in host:
+        raise ConfigError(bad)
+
+
+def check_seconds(name: str, value: object, *, optional: bool = False) -> None:
+    """Raise ConfigError unless ``value`` is a finite number of seconds > 0 (or None)."""
+    if value is None and optional:
+        return
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (
+            math.isfinite(value) and value > 0):
+        raise ConfigError(f"dask.{name} must be a finite number of seconds > 0"
+                          + (" or null" if optional else "") + f", got {value!r}")
 
 
 @dc.dataclass
@@ -48,14 +97,25 @@ class DaskConfig:
     # (each loop is built once and reused; about 160 MB with pydrake loaded), so the limit
     # only stops a runaway run.
     worker_memory_limit: str = "2GiB"
+    # Seconds without a finished batch before a warning naming each worker's state (paused,
+    # its memory) and what to do, at least; the wait is also at least 5 × the longest wait
+    # for a batch so far, and each further warning waits twice as long. None: no warning.
+    stall_warning_s: float | None = STALL_WARNING_S
+    # Seconds without a finished batch after which the study stops with an error (every run
+    # stored so far is kept; a new start resumes); None: wait on.
+    stall_stop_s: float | None = None
 
     def validate(self) -> None:
-        if not (isinstance(self.workers, int) and self.workers >= 0):
-            raise ConfigError(f"dask.workers must be a whole number >= 0, got {self.workers!r}")
-        if not (isinstance(self.batch_size, int) and self.batch_size >= 1):
-            raise ConfigError(f"dask.batch_size must be >= 1, got {self.batch_size!r}")
-        if not self.connect_timeout_s > 0:
-            raise ConfigError("dask.connect_timeout_s must be > 0")
+        if self.scheduler is not None:
+            check_address(self.scheduler)
+        for name in ("workers", "batch_size"):
+            value, least = getattr(self, name), int(name == "batch_size")
+            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+                raise ConfigError(f"dask.{name} must be a whole number >= {least}, "
+                                  f"got {value!r}")
+        check_seconds("connect_timeout_s", self.connect_timeout_s)
+        check_seconds("stall_warning_s", self.stall_warning_s, optional=True)
+        check_seconds("stall_stop_s", self.stall_stop_s, optional=True)
         try:
             limit = parse_bytes(self.worker_memory_limit)
         except (ValueError, TypeError):
@@ -64,52 +124,146 @@ class DaskConfig:
         if limit < 512 * 2**20:  # a worker with pydrake loaded needs about 250 MB
             raise ConfigError("dask.worker_memory_limit must be at least 512MiB")
 
+    def stall(self) -> StallPolicy:
+        return StallPolicy(warn_s=self.stall_warning_s, stop_s=self.stall_stop_s)
+
+
+class IgnoreInterrupts(WorkerPlugin):
+    """A local worker ignores Ctrl-C, restarted ones too: the study closes its cluster."""
+
+    def setup(self, worker) -> None:
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
 
 def connect(config: DaskConfig) -> Client:
-    """A Dask client: to ``config.scheduler``, or to a new LocalCluster (MEMORY_POLICY).
+    """A Dask client: to ``config.scheduler``, or to a new LocalCluster (MEMORY_POLICY)
+    whose processes ignore Ctrl-C (the study closes the cluster on one).
 
     Raises:
-        ConfigError: when the scheduler does not answer within the timeout.
+        ConfigError: for an invalid config, or a scheduler that does not answer in time.
     """
+    config.validate()
     timeout = f"{config.connect_timeout_s}s"
     if config.scheduler is None:
         # Each nanny reads its terminate fraction once, when it is made (here); each worker
         # process applies ``config`` at every start, restarts included. (A bare
         # dask.config.set would not last: a nanny's copy of the configuration shares its
         # nested dicts with this process's, which the set restores on leaving.)
-        with dask.config.set(MEMORY_POLICY):
+        with dask.config.set(MEMORY_POLICY), sigint_ignored():
             cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
                                    threads_per_worker=1, processes=True, host="127.0.0.1",
                                    dashboard_address=None, silence_logs=logging.ERROR,
                                    memory_limit=config.worker_memory_limit,
                                    config=dict(MEMORY_POLICY))
-        return Client(cluster, timeout=timeout)
+            try:
+                client = Client(cluster, timeout=timeout)
+                client.register_plugin(IgnoreInterrupts())
+            except BaseException:
+                cluster.close()
+                raise
+        return client
     try:
         return Client(config.scheduler, timeout=timeout)
     except (OSError, TimeoutError) as error:
         raise ConfigError(f"the Dask scheduler at {config.scheduler} did not answer within "
                           f"{config.connect_timeout_s:g} s ({type(error).__name__})") from None
+    except (ValueError, TypeError) as error:  # distributed refused the address
+        raise ConfigError(f"dask.scheduler {config.scheduler!r}: {error}") from None
+
+
+def gib(size: float) -> str:
+    return f"{size / 2**30:.1f} GiB"
+
+
+def dask_diagnosis(client: Client, config: DaskConfig) -> str:
+    """What the scheduler reports of its workers, and what to do, in words."""
+    where = (f"the scheduler at {config.scheduler}" if config.scheduler
+             else "the local cluster")
+    try:
+        workers = client.scheduler_info(n_workers=-1)["workers"]
+    except Exception as error:  # the scheduler is lost: say so, never raise from a warning
+        return (f"{where} does not answer ({type(error).__name__}): check it, or stop with "
+                "Ctrl-C (the runs stored so far are kept, a new start resumes)")
+    if not workers:
+        return (f"{where} has no worker: " + (
+            f"start some (dask worker {config.scheduler}) or check the scheduler"
+            if config.scheduler else "its workers did not start (out of memory?)"))
+    states, paused, full = [], 0, 0
+    for address, info in workers.items():
+        status, limit = str(info.get("status", "?")), info.get("memory_limit") or 0
+        memory = (info.get("metrics") or {}).get("memory") or 0
+        paused += status == "paused"
+        full += bool(limit) and memory >= 0.9 * limit and status != "paused"
+        states.append(f"{address} {status}, {gib(memory)}"
+                      + (f" of {gib(limit)}" if limit else ""))
+    shown = "; ".join(states[:4]) + (f"; and {len(states) - 4} more" if len(states) > 4 else "")
+    seen = f"{len(workers)} worker{'s' * (len(workers) > 1)} ({shown})"
+    more_memory = ("raise dask.worker_memory_limit" if config.scheduler is None
+                   else "give the workers more memory (dask worker --memory-limit)")
+    if paused:
+        return (f"{seen}: {paused} paused by Dask's memory manager (a paused worker runs "
+                f"nothing until its memory falls): {more_memory}")
+    if full:
+        return f"{seen}: {full} near the memory limit: {more_memory}"
+    return (f"{seen}: every worker is running, a run may be stuck: check {where} (its "
+            "dashboard), or stop with Ctrl-C (the runs stored so far are kept, a new start "
+            "resumes)")
 
 
 @dc.dataclass
 class DaskExecutor:
     """Runs batches as Dask tasks: on ``client``, or on a cluster of ``config`` connected
-    for the job list and closed after it."""
+    for the job list and closed after it (at once on Ctrl-C)."""
 
     config: DaskConfig = dc.field(default_factory=DaskConfig)
     client: Client | None = None
+    # Where a stall warning goes (default: a line on stderr).
+    warn: Callable[[str], None] | None = None
 
     def batch_size(self, jobs: int) -> int:
         return self.config.batch_size
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
         client = self.client or connect(self.config)
+        watchdog = Watchdog(self.config.stall(), diagnose=lambda: dask_diagnosis(
+            client, self.config), **({"warn": self.warn} if self.warn else {}))
+        pending = set()
         try:
-            for future in as_completed(client.map(run_batch, work, pure=False)):
-                on_batch(future.result())
+            pending = set(client.map(run_batch, work, pure=False))
+            while pending:
+                try:
+                    done = wait(pending, timeout=watchdog.timeout(),
+                                return_when="FIRST_COMPLETED").done
+                except TimeoutError:
+                    watchdog.check()
+                    continue
+                for future in done:
+                    pending.discard(future)
+                    watchdog.finished()
+                    on_batch(result(future))
+        except BaseException:
+            if self.client is not None:  # the batches not finished are dropped
+                with sigint_ignored():
+                    client.cancel(list(pending))
+            raise
         finally:
             if self.client is None:
-                cluster = getattr(client, "cluster", None)
-                client.close()
-                if cluster is not None:
-                    cluster.close()
+                with sigint_ignored():
+                    cluster = getattr(client, "cluster", None)
+                    client.close()
+                    if cluster is not None:
+                        cluster.close()
+
+
+def result(future) -> list[Result]:
+    """A batch's results; ``StudyStoppedError`` when Dask gave the batch up."""
+    try:
+        return future.result()
+    except KilledWorker:
+        raise StudyStoppedError("a batch of runs ended every worker that ran it (out of memory?): "
+                           "raise dask.worker_memory_limit; the runs stored so far are kept "
+                           "and a new start resumes") from None
+    except CancelledError:
+        raise StudyStoppedError("the scheduler dropped the study's batches (restarted or lost); "
+                           "the runs stored so far are kept and a new start resumes") from None

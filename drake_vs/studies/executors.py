@@ -13,6 +13,7 @@ import dataclasses as dc
 import os
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from pathlib import Path
 from typing import Protocol
@@ -24,6 +25,13 @@ from drake_vs.diagram import check_buildable
 from drake_vs.simulate import run
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import RunStore, code_fingerprint, run_key
+from drake_vs.studies.watchdog import (
+    StallPolicy,
+    StudyStoppedError,
+    Watchdog,
+    die_with_parent,
+    sigint_ignored,
+)
 
 # A finished job: its key, its summary record and its trajectories (None when not kept).
 Result = tuple[str, dict, dict[str, np.ndarray] | None]
@@ -87,12 +95,16 @@ class InProcess:
 @dc.dataclass
 class ProcessPool:
     """A pool of worker processes (spawned, so no state is inherited) for the whole job
-    list; one worker runs in this process instead."""
+    list; one worker runs in this process instead. The workers end with the study: on an
+    error or Ctrl-C at once (the batches they held are lost, every stored run is kept), and
+    on Linux when this process is killed."""
 
     # Worker processes; 0 for one per core.
     workers: int = 0
     # Most runs per batch (fewer when there are few jobs, to keep every worker busy).
     max_batch: int = 16
+    # When a pool that finishes no batch warns, and when it stops (drake_vs.studies.watchdog).
+    stall: StallPolicy = dc.field(default_factory=StallPolicy)
 
     def processes(self) -> int:
         return self.workers or os.cpu_count() or 1
@@ -106,18 +118,59 @@ class ProcessPool:
         if self.processes() == 1:
             InProcess().run(work, on_batch)
             return
-        with ProcessPoolExecutor(max_workers=self.processes(),
-                                 mp_context=get_context("spawn")) as pool:
-            pending = {pool.submit(run_batch, batch) for batch in work}
-            try:
-                while pending:
-                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                    for future in done:
-                        on_batch(future.result())
-            except BaseException:  # a failed run or an interrupt: drop the batches not begun
-                for future in pending:
-                    future.cancel()
-                raise
+        pool = ProcessPoolExecutor(max_workers=self.processes(), mp_context=get_context("spawn"),
+                                   initializer=die_with_parent, initargs=(os.getpid(),))
+        watchdog = Watchdog(self.stall, diagnose=lambda: pool_diagnosis(pool))
+        try:
+            with sigint_ignored():  # the workers start with Ctrl-C ignored
+                pending = {pool.submit(run_batch, batch) for batch in work}
+            while pending:
+                done, pending = wait(pending, timeout=watchdog.timeout(),
+                                     return_when=FIRST_COMPLETED)
+                if not done:
+                    watchdog.check()
+                for future in done:
+                    watchdog.finished()
+                    on_batch(future.result())
+        except BrokenProcessPool:
+            end_pool(pool)
+            raise StudyStoppedError("a worker process ended while running (killed, or out of "
+                               "memory?); the runs stored so far are kept and a new start "
+                               "resumes") from None
+        except BaseException:  # a failed run, a stop or an interrupt: end the workers now
+            end_pool(pool)
+            raise
+        pool.shutdown()
+
+
+def end_pool(pool: ProcessPoolExecutor) -> None:
+    """Drop the batches not begun and kill the workers, without waiting for them."""
+    with sigint_ignored():
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            if process.is_alive():
+                process.kill()
+
+
+def pool_diagnosis(pool: ProcessPoolExecutor) -> str:
+    """What a pool's workers are doing, and what to do, in words."""
+    import psutil
+
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    alive = [p for p in processes if p.is_alive()]
+    sizes = []
+    for process in alive:
+        try:
+            sizes.append(f"pid {process.pid}: "
+                         f"{psutil.Process(process.pid).memory_info().rss / 2**20:.0f} MiB")
+        except psutil.Error:
+            sizes.append(f"pid {process.pid}")
+    seen = f"{len(alive)} of {pool._max_workers} worker processes alive"
+    seen += f" ({', '.join(sizes)})" if sizes else ""
+    if not alive:
+        return f"{seen}: they were ended from outside; stop with Ctrl-C and start again"
+    return (f"{seen}: a run may be stuck, or a worker stopped (kill -STOP?); stop with "
+            "Ctrl-C (the runs stored so far are kept, a new start resumes)")
 
 
 @dc.dataclass

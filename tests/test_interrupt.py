@@ -1,0 +1,98 @@
+"""Ctrl-C ends a study with one line and exit status 130, leaving no process and no
+half-written file behind; a study killed outright leaves no worker process behind either.
+
+Each command runs in its own session, so every process it starts (pool workers, the
+resource tracker, Dask nannies' workers) is found by its session id, whoever its parent is.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import psutil
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+AMOUNTS = ", ".join(str(amount) for amount in range(1, 61))
+# A process pool of 2 (the benchmark) and a LocalCluster of 2 (a domain study), each with
+# far more runs than run before the signal.
+COMMANDS = {
+    "pool": ["reproduce", "--set", "{methods: [pbvs, ibvs], paper_methods: [pbvs], "
+             f"tasks: [{{task: general-motion, amounts: [{AMOUNTS}]}}], "
+             "trajectory_amount: 10, arm: null, workers: 2}"],
+    "dask": ["study", "--set", "{domain: {methods: [pbvs, ibvs], sampling: {poses: 100}}, "
+             "dask: {workers: 2, batch_size: 2}}"],
+}
+
+
+def session(leader: int) -> list[psutil.Process]:
+    """The live processes of ``leader``'s session (zombies are gone but for their entry)."""
+    found = []
+    for process in psutil.process_iter():
+        try:
+            if (process.pid != leader and os.getsid(process.pid) == leader
+                    and process.status() != psutil.STATUS_ZOMBIE):
+                found.append(process)
+        except (OSError, psutil.Error):
+            pass
+    return found
+
+
+def running(command: list[str], out: Path) -> subprocess.Popen:
+    """The command, once two of its workers run and a run is stored."""
+    process = subprocess.Popen([sys.executable, "-m", "drake_vs.cli", *command,
+                                "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, start_new_session=True)
+    for _ in range(1800):
+        if len(session(process.pid)) >= 2 and list(out.rglob("cache/*.json")):
+            return process
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.1)
+    process.kill()
+    raise AssertionError("the study stored no run")
+
+
+def left_behind(leader: int) -> list[psutil.Process]:
+    """The processes of the session still alive after up to 10 s."""
+    for _ in range(100):
+        if not (alive := session(leader)):
+            return []
+        time.sleep(0.1)
+    for process in alive:  # not to leave them to the next test
+        process.kill()
+    return alive
+
+
+def assert_whole_files(out: Path, *, temporaries: bool = False) -> None:
+    """Every stored record whole, and no temporary file left (unless ``temporaries``: a
+    killed writer may leave one, which the store removes)."""
+    files = [path for path in out.rglob("*") if path.is_file()]
+    assert files
+    assert temporaries or not [path for path in files if path.name.startswith(".")]
+    for path in out.rglob("*.json"):
+        json.loads(path.read_text())
+
+
+@pytest.mark.parametrize("where", COMMANDS)
+def test_ctrl_c_ends_a_study_with_one_line(tmp_path, where):
+    process = running(COMMANDS[where], tmp_path)
+    os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: every process in it
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130
+    assert stderr.decode().splitlines() == ["drake-vs: interrupted"]
+    assert left_behind(process.pid) == []
+    assert_whole_files(tmp_path)
+
+
+@pytest.mark.parametrize("where", COMMANDS)
+def test_no_worker_outlives_a_killed_study(tmp_path, where):
+    process = running(COMMANDS[where], tmp_path)
+    workers = session(process.pid)
+    process.kill()
+    process.communicate(timeout=60)
+    assert workers and left_behind(process.pid) == []
+    assert_whole_files(tmp_path, temporaries=True)
