@@ -170,6 +170,13 @@ def test_a_model_file_is_read_once_for_many_keys(tmp_path):
     keys = {run_key(RunSpec.make(base, amount=a), fingerprint) for a in range(1000)}
     assert len(keys) == 1000
     assert store_module._digest_of.cache_info().misses == 1
+    # A file modified just now may change again within the same clock tick, with the same
+    # size and times: its hash is not kept (here its time is ahead, so it stays "just now").
+    os.utime(model, (time.time() + 3600,) * 2)
+    store_module._digest_of.cache_clear()
+    for amount in range(3):
+        run_key(RunSpec.make(base, amount=amount), fingerprint)
+    assert store_module._digest_of.cache_info().currsize == 0
 
 
 def test_a_missing_model_file_is_reported_by_validation_not_by_the_key(tmp_path):
