@@ -168,8 +168,9 @@ def connect(config: DaskConfig) -> Client:
     except (OSError, TimeoutError) as error:
         raise ConfigError(f"the Dask scheduler at {config.scheduler} did not answer within "
                           f"{config.connect_timeout_s:g} s ({type(error).__name__})") from None
-    except (ValueError, TypeError) as error:  # distributed refused the address
-        raise ConfigError(f"dask.scheduler {config.scheduler!r}: {error}") from None
+    except Exception as error:  # distributed refused the address (its scheme, TLS, ...)
+        detail = " ".join(str(error).split()) or type(error).__name__
+        raise ConfigError(f"dask.scheduler {config.scheduler!r}: {detail}") from None
 
 
 def gib(size: float) -> str:

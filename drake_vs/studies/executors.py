@@ -146,8 +146,9 @@ class ProcessPool:
 def end_pool(pool: ProcessPoolExecutor) -> None:
     """Drop the batches not begun and kill the workers, without waiting for them."""
     with sigint_ignored():
+        processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
-        for process in list((getattr(pool, "_processes", None) or {}).values()):
+        for process in processes:
             if process.is_alive():
                 process.kill()
 

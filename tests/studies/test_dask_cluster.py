@@ -103,3 +103,42 @@ def test_a_scheduler_that_does_not_answer(tmp_path):
                                   "connect_timeout_s: 2}}"])
     with pytest.raises(ConfigError, match="did not answer"):
         run_studies(study, tmp_path)
+
+
+@pytest.mark.parametrize("address", ["tcp://10.0.0.5:8786", "tls://scheduler.lan:8786",
+                                     "10.0.0.5:8786", "tcp://[::1]:8786", "inproc://1/2/3"])
+def test_a_scheduler_address_distributed_accepts(address):
+    DaskConfig(scheduler=address).validate()
+
+
+@pytest.mark.parametrize("address", ["garbage", "", " ", "http://10.0.0.5:8786",
+                                     "tcp://10.0.0.5", "tcp://:8786", "tcp://host:port",
+                                     "tcp://host:99999", "inproc://", 8786])
+def test_a_scheduler_address_that_is_not_one(address):
+    with pytest.raises(ConfigError, match=r"dask.scheduler: .* is not a scheduler address; "
+                                          r"expected tcp://host:port"):
+        DaskConfig(scheduler=address).validate()
+
+
+@pytest.mark.parametrize(("field", "text"), [
+    ("connect_timeout_s", ".inf"), ("connect_timeout_s", ".nan"), ("connect_timeout_s", "0"),
+    ("connect_timeout_s", "true"), ("stall_warning_s", ".inf"), ("stall_stop_s", "-1"),
+    ("workers", "true"), ("workers", "-1"), ("batch_size", "2.5"), ("batch_size", "0"),
+    ("batch_size", "false")])
+def test_a_dask_field_that_is_not_a_number_of_its_kind(field, text):
+    with pytest.raises(ConfigError, match=field):
+        load_study_file(data=[f"{{domain: {{}}, dask: {{{field}: {text}}}}}"]).dask.validate()
+
+
+def test_no_stall_warning_and_no_stop_are_allowed():
+    config = load_study_file(data=["{domain: {}, dask: {stall_warning_s: null}}"]).dask
+    config.validate()
+    assert config.stall().warn_s is None and config.stall().stop_s is None
+
+
+@pytest.mark.parametrize("address", ["tls://127.0.0.1:9"])
+def test_an_address_distributed_cannot_connect_to_is_one_error(address):
+    # No TLS certificates are configured: distributed raises a TypeError.
+    with pytest.raises(ConfigError, match=f"dask.scheduler '{address}': ") as error:
+        connect(DaskConfig(scheduler=address, connect_timeout_s=2))
+    assert "\n" not in str(error.value)

@@ -1,0 +1,116 @@
+"""A study that waits says why: the stall time grows with the batches seen, warnings come at
+growing intervals, a paused Dask worker is named, and a stuck pool stops with every stored
+run kept."""
+
+import os
+import signal
+
+import psutil
+import pytest
+from distributed.core import Status
+
+from drake_vs.config import scenario_with
+from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
+from drake_vs.studies.executors import ProcessPool, run_specs
+from drake_vs.studies.specs import RunSpec, setup_text
+from drake_vs.studies.watchdog import StallPolicy, StudyStalledError, Watchdog
+
+BASE = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
+
+
+def specs(count: int) -> list[RunSpec]:
+    return [RunSpec.make(BASE, method="pbvs", task="general-motion", amount=amount)
+            for amount in range(1, count + 1)]
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.now = 100.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_warnings_come_after_the_stall_time_then_at_growing_intervals():
+    clock, messages = Clock(), []
+    watchdog = Watchdog(StallPolicy(warn_s=60.0, factor=5.0, stop_s=1000.0),
+                        diagnose=lambda: "what the workers do", warn=messages.append,
+                        clock=clock)
+    assert watchdog.stall_s() == 60.0  # no batch yet: the floor
+    clock.now += 20.0
+    watchdog.finished()
+    assert watchdog.stall_s() == 100.0  # 5 × the longest wait, 20 s
+    assert watchdog.timeout() == pytest.approx(100.0)
+    seen = []
+    for _ in range(900):
+        clock.now += 1.0
+        watchdog.check()
+        seen.append(len(messages))
+    # At 100, 200 and 400 s after the last batch; 800 s would be the fourth.
+    assert [seen.index(n) + 1 for n in (1, 2, 3, 4)] == [100, 200, 400, 800]
+    assert "no batch of runs has finished for 100 s" in messages[0]
+    assert messages[0].endswith("; what the workers do")
+    clock.now += 200.0
+    stop = r"18.3 min \(the stop time\): what the workers do; .* kept"
+    with pytest.raises(StudyStalledError, match=stop):
+        watchdog.check()
+    watchdog.finished()  # a batch at last: the count starts again
+    assert watchdog.warnings == 0 and watchdog.stall_s() == 5 * 1100.0
+
+
+def test_no_warning_and_no_stop_wait_for_ever():
+    watchdog = Watchdog(StallPolicy(warn_s=None, stop_s=None), diagnose=lambda: "")
+    assert watchdog.stall_s() is None and watchdog.timeout() is None
+
+
+def set_status(dask_worker, status: str) -> str:
+    dask_worker.status = Status[status]
+    return str(dask_worker.status)
+
+
+def test_a_paused_dask_worker_is_named_then_the_study_goes_on(tmp_path):
+    config = DaskConfig(workers=1, batch_size=2, stall_warning_s=2.0)
+    client = connect(config)
+    messages = []
+
+    def warn(message: str) -> None:
+        messages.append(message)
+        client.run(set_status, status="running")  # as if its memory fell again
+
+    try:
+        (address,) = client.run(set_status, status="paused")
+        executor = DaskExecutor(config, client, warn=warn)
+        outcome = run_specs(specs(3), results_dir=tmp_path, executor=executor)
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
+    assert len(messages) == 1
+    assert "no batch of runs has finished for 2 s (none has finished yet)" in messages[0]
+    assert f"1 worker ({address} paused, " in messages[0]
+    assert "1 paused by Dask's memory manager" in messages[0]
+    assert messages[0].endswith("raise dask.worker_memory_limit")
+    assert outcome.ran == 3 and all(r["termination"] for r in outcome.records)
+
+
+def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
+    stored = []
+
+    def stop_the_workers(count: int) -> None:
+        stored.append(count)
+        if count == 1:
+            for child in psutil.Process().children():
+                if "multiprocessing.spawn" in " ".join(child.cmdline()):
+                    os.kill(child.pid, signal.SIGSTOP)
+
+    pool = ProcessPool(workers=2, stall=StallPolicy(warn_s=None, stop_s=3.0))
+    with pytest.raises(StudyStalledError) as error:
+        run_specs(specs(6), results_dir=tmp_path, executor=pool, on_result=stop_the_workers)
+    assert "no batch of runs finished in 3 s" in str(error.value)
+    assert "2 of 2 worker processes alive (pid " in str(error.value)
+    assert "the runs stored so far are kept" in str(error.value)
+    assert len(list((tmp_path / "cache").glob("*.json"))) == len(stored) >= 1
+    # The stopped workers were killed, not waited for.
+    gone = psutil.wait_procs([c for c in psutil.Process().children()
+                              if "multiprocessing.spawn" in " ".join(c.cmdline())], timeout=10)
+    assert not gone[1]
