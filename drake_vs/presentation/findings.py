@@ -83,13 +83,16 @@ def optical_axis_rotation(rows: list[dict]) -> list[Finding]:
     converged = ~np.isnan(deguchi)
     growing = bool(np.all(np.diff(deguchi[converged & (deguchi_amounts > 0)]) > -1e-6))
     at_half_turn = deguchi[np.isclose(deguchi_amounts, 180.0)]
-    slowdown = (float(np.nanmax(deguchi) / np.nanmax(pbvs)) if np.any(converged) else math.inf)
+    slowdown = (f"{float(np.nanmax(deguchi) / np.nanmax(pbvs)):.2g}× PBVS's slowest"
+                if np.any(converged) and np.any(~np.isnan(pbvs)) else
+                "no run of one of the two converged" if np.any(converged) else
+                "no Deguchi run converged")
     never_at_180 = bool(len(at_half_turn)) and bool(np.isnan(at_half_turn[0]))
     findings.append(Finding(
         "2", "Deguchi's time to convergence grows with the angle, and it never converges at "
         "180°.",
         f"grows with the angle: {'yes' if growing else 'no'}; slowest Deguchi run "
-        f"{slowdown:.2g}× PBVS's slowest; at 180°: "
+        f"{slowdown}; at 180°: "
         + ("no 180° run" if not len(at_half_turn) else
            "never converged" if never_at_180 else f"converged at {at_half_turn[0]:.3g} s"),
         "yes" if growing and never_at_180 else "partly" if growing else "no",
@@ -125,17 +128,26 @@ def y_axis_rotation(rows: list[dict]) -> list[Finding]:
     for method in PAPER:
         amounts, times = series(rows, task, method, "time_to_convergence_s")
         keep = (amounts > 0) & ~np.isnan(times)
+        if np.unique(amounts[keep]).size < 3:  # too few converged runs to fit a line to
+            r_squared[method] = math.nan
+            continue
+        if np.ptp(times[keep]) == 0:  # a constant: the line through it is exact
+            r_squared[method] = 1.0
+            continue
         slope, intercept = np.polyfit(amounts[keep], times[keep], 1)
         residual = times[keep] - (slope * amounts[keep] + intercept)
         r_squared[method] = 1 - residual @ residual / np.sum(
             (times[keep] - times[keep].mean()) ** 2)
-    linear = min(r_squared.values()) > 0.98
+    fitted = all(math.isfinite(v) for v in r_squared.values())
+    linear = fitted and all(v > 0.98 for v in r_squared.values())
     findings.append(Finding(
         "4", "Time to convergence is roughly linear in the angle.",
-        "R² of a straight-line fit: " + ", ".join(f"{law_name(m)} {v:.3f}"
-                                                  for m, v in r_squared.items()),
-        "yes" if linear else "partly",
-        "" if linear else
+        "R² of a straight-line fit: " + ", ".join(
+            f"{law_name(m)} " + (f"{v:.3f}" if math.isfinite(v)
+                                 else "no fit (fewer than 3 converged runs)")
+            for m, v in r_squared.items()),
+        "yes" if linear else "partly" if fitted else "not measured",
+        "" if linear or not fitted else
         "it grows like the logarithm of the angle: the error decays as e^(−λt) from an initial "
         "error roughly proportional to the angle, so t ≈ ln(e₀ / 1 px) / λ; over 5–60° that "
         "is monotone and close to, but not, a straight line",

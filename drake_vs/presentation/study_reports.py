@@ -105,12 +105,16 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
         "|---" * (5 + len(OUTCOMES)) + "|",
     ]
     for s in summaries:
-        times = " / ".join(f"{v:.2f}" for v in s.time_quantiles)
-        ratios = " / ".join(f"{v:.3f}" for v in s.path_ratio_quantiles)
-        lines.append(
-            f"| {law_name(s.method)} | {s.rate:.1%} | {s.interval[0]:.1%} – "
-            f"{s.interval[1]:.1%} | {times} | {ratios} | "
-            + " | ".join(str(s.outcomes[o]) for o in OUTCOMES) + " |")
+        none = "no run converged" if s.runs and not s.successes else "no runs" if not s.runs \
+            else "none recorded"
+        times, ratios = (" / ".join(f"{v:.{digits}f}" for v in values)
+                         if all(math.isfinite(v) for v in values) else none
+                         for values, digits in ((s.time_quantiles, 2),
+                                                (s.path_ratio_quantiles, 3)))
+        rate = (f"{s.rate:.1%} | {s.interval[0]:.1%} – {s.interval[1]:.1%}" if s.runs
+                else "no runs | —")
+        lines.append(f"| {law_name(s.method)} | {rate} | {times} | {ratios} | "
+                     + " | ".join(str(s.outcomes[o]) for o in OUTCOMES) + " |")
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
     return "\n".join(lines)
