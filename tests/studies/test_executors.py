@@ -1,7 +1,11 @@
 """Executors: the process pool and Dask run the same jobs into the same store, with the same
 keys and records, as a run made directly; jobs are batched by what they share."""
 
+import os
+import signal
+
 import numpy as np
+import psutil
 import pytest
 
 from drake_vs.config import Scenario, scenario_with
@@ -15,6 +19,7 @@ from drake_vs.studies.sampling import PoseSampling
 from drake_vs.studies.specs import RunSpec, setup_text
 from drake_vs.studies.store import RunStore
 from drake_vs.studies.sweeps import TaskSweep
+from drake_vs.studies.watchdog import StudyStoppedError
 
 # 2 laws × 2 amounts, and Fig. 7's trajectories of one of them.
 STUDY = Study(methods=["pbvs", "ibvs"], paper_methods=["pbvs"],
@@ -136,3 +141,22 @@ def test_a_loop_that_cannot_be_built_stops_the_study_before_any_run(tmp_path):
     with pytest.raises(ConfigError, match="ibvs: the goal pose must see every target point"):
         run_specs(specs, results_dir=tmp_path, executor=InProcess())
     assert not list((tmp_path / "cache").iterdir())
+
+
+def test_a_pool_worker_killed_is_one_error_and_keeps_the_stored_runs(tmp_path):
+    base = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
+    specs = [RunSpec.make(base, method="pbvs", task="general-motion", amount=a)
+             for a in range(1, 7)]
+    stored = []
+
+    def kill_a_worker(count: int) -> None:
+        stored.append(count)
+        if count == 1:
+            (worker, *_) = [c for c in psutil.Process().children()
+                            if "multiprocessing.spawn" in " ".join(c.cmdline())]
+            os.kill(worker.pid, signal.SIGKILL)
+
+    with pytest.raises(StudyStoppedError, match="a worker process ended while running"):
+        run_specs(specs, results_dir=tmp_path, executor=ProcessPool(workers=2),
+                  on_result=kill_a_worker)
+    assert len(list((tmp_path / "cache").glob("*.json"))) == len(stored) >= 1
