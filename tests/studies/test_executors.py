@@ -147,13 +147,13 @@ def test_a_pool_worker_killed_is_one_error_and_keeps_the_stored_runs(tmp_path):
     base = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
     specs = [RunSpec.make(base, method="pbvs", task="general-motion", amount=a)
              for a in range(1, 7)]
-    stored = []
+    stored, before = [], {c.pid for c in psutil.Process().children()}  # Dask's, say
 
     def kill_a_worker(count: int) -> None:
         stored.append(count)
         if count == 1:
-            (worker, *_) = [c for c in psutil.Process().children()
-                            if "multiprocessing.spawn" in " ".join(c.cmdline())]
+            (worker, *_) = [c for c in psutil.Process().children() if c.pid not in before
+                            and "multiprocessing.spawn" in " ".join(c.cmdline())]
             os.kill(worker.pid, signal.SIGKILL)
 
     with pytest.raises(StudyStoppedError, match="a worker process ended while running"):

@@ -94,14 +94,18 @@ def test_a_paused_dask_worker_is_named_then_the_study_goes_on(tmp_path):
 
 
 def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
-    stored = []
+    stored, stopped, before = [], [], {c.pid for c in psutil.Process().children()}
+
+    def pool_workers() -> list[psutil.Process]:
+        return [c for c in psutil.Process().children() if c.pid not in before
+                and "multiprocessing.spawn" in " ".join(c.cmdline())]
 
     def stop_the_workers(count: int) -> None:
         stored.append(count)
         if count == 1:
-            for child in psutil.Process().children():
-                if "multiprocessing.spawn" in " ".join(child.cmdline()):
-                    os.kill(child.pid, signal.SIGSTOP)
+            for worker in pool_workers():
+                os.kill(worker.pid, signal.SIGSTOP)
+                stopped.append(worker)
 
     pool = ProcessPool(workers=2, stall=StallPolicy(warn_s=None, stop_s=3.0))
     with pytest.raises(StudyStalledError) as error:
@@ -111,6 +115,4 @@ def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
     assert "the runs stored so far are kept" in str(error.value)
     assert len(list((tmp_path / "cache").glob("*.json"))) == len(stored) >= 1
     # The stopped workers were killed, not waited for.
-    gone = psutil.wait_procs([c for c in psutil.Process().children()
-                              if "multiprocessing.spawn" in " ".join(c.cmdline())], timeout=10)
-    assert not gone[1]
+    assert len(stopped) == 2 and not psutil.wait_procs(stopped, timeout=10)[1]
