@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
-from drake_vs.geometry import quaternion_rate, rotation_from_quaternion
+from drake_vs.geometry import DegenerateGeometryError, quaternion_rate, rotation_from_quaternion
+from drake_vs.trial_stages import TrialStages
 
 
 def pose_state(X_WC: RigidTransform) -> np.ndarray:
@@ -17,9 +20,18 @@ def pose_state(X_WC: RigidTransform) -> np.ndarray:
 
 
 def pose_from_state(state: np.ndarray) -> RigidTransform:
-    """The camera pose of a state [q_WC, p_WC]; the quaternion is normalised first."""
-    q = state[:4] / np.linalg.norm(state[:4])
-    return RigidTransform(RotationMatrix(Quaternion(q)), state[4:7])
+    """The camera pose of a state [q_WC, p_WC]; the quaternion is normalised first.
+
+    Raises:
+        DegenerateGeometryError: (``diverged``) for a state that is not finite or whose
+            quaternion cannot be normalised.
+    """
+    q = state[:4]
+    scale = float(np.max(np.abs(q))) if np.all(np.isfinite(state)) else 0.0
+    if not (math.isfinite(scale) and scale > 0.0):
+        raise DegenerateGeometryError("the camera state is not finite", reason="diverged")
+    q = q / scale
+    return RigidTransform(RotationMatrix(Quaternion(q / np.linalg.norm(q))), state[4:7])
 
 
 def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
@@ -35,15 +47,27 @@ def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
     return rate
 
 
+def state_prerequisites(system: LeafSystem) -> set:
+    """The prerequisites of an output computed from the continuous state alone: the state,
+    and time as well. When Drake's error-controlled integrator rejects a step it restores
+    the state through a reference that notifies no change, but it does reset the time; an
+    output that depends on the state alone would keep its value from the rejected trial."""
+    return {system.xc_ticket(), system.time_ticket()}
+
+
 class CameraKinematics(LeafSystem):
     """Integrates the camera pose X_WC under a commanded twist (SPEC §1 kinematics).
 
     Ports:
         input  ``V_C``: vector 6, [v (m/s); ω (rad/s)], the twist of C in W expressed in C.
         output ``X_WC``: abstract RigidTransform, the camera pose in W. Computed from the state
-            alone (no direct feedthrough), so it may close a loop through a controller.
+            alone (no direct feedthrough), so it may close a loop through a controller (see
+            ``state_prerequisites``).
         output ``state``: vector 7, [q_WC (w, x, y, z); p_WC (m)], the raw continuous state,
             for logging (the quaternion is not normalised).
+
+    Degenerate geometry met while evaluating V_C gives non-finite derivatives (the step is
+    rejected) and is kept in ``trial_stages`` (drake_vs.trial_stages).
 
     Args:
         X_WC_initial: the default initial pose.
@@ -51,6 +75,7 @@ class CameraKinematics(LeafSystem):
 
     def __init__(self, *, X_WC_initial: RigidTransform | None = None) -> None:
         super().__init__()
+        self.trial_stages = TrialStages()
         initial = pose_state(X_WC_initial if X_WC_initial is not None else RigidTransform())
         state_index = self.DeclareContinuousState(BasicVector(initial))
         self._V_C = self.DeclareVectorInputPort("V_C", 6)
@@ -58,7 +83,7 @@ class CameraKinematics(LeafSystem):
             "X_WC",
             lambda: AbstractValue.Make(RigidTransform()),
             self._calc_X_WC,
-            prerequisites_of_calc={self.xc_ticket()},
+            prerequisites_of_calc=state_prerequisites(self),
         )
         self.DeclareStateOutputPort("state", ContinuousStateIndex(state_index))
 
@@ -72,5 +97,6 @@ class CameraKinematics(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives) -> None:
         state = context.get_continuous_state_vector().CopyToVector()
-        V_C = self._V_C.Eval(context)
-        derivatives.get_mutable_vector().SetFromVector(camera_state_rate(state, V_C))
+        rate = self.trial_stages.derivatives(
+            context, lambda: camera_state_rate(state, self._V_C.Eval(context)), 7)
+        derivatives.get_mutable_vector().SetFromVector(rate)

@@ -11,7 +11,7 @@ from drake_vs.arm.setup import outside_limits
 from drake_vs.camera import PinholeCamera
 from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop
-from drake_vs.geometry import rotation_from_quaternion
+from drake_vs.geometry import DegenerateGeometryError, rotation_from_quaternion
 from drake_vs.projection import project
 
 
@@ -21,6 +21,11 @@ def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
     R_WC = rotation_from_quaternion(state[:4])
     p_CP = (p_WP - state[4:7]) @ R_WC
     return project(camera, p_CP).ravel(), p_CP[:, 2]
+
+
+# An accepted step this short (× max(1, t), s) after a rejected trial that met degenerate
+# geometry means that the trajectory has reached it.
+BOUNDARY_STEP = 1e-9
 
 
 class Termination:
@@ -35,6 +40,13 @@ class Termination:
         self._q_port = (loop.kinematics.GetOutputPort("joint_positions")
                         if loop.arm is not None and scenario.arm.mapping == "dls" else None)
         self._kinematics = loop.kinematics
+        self._trial_stages = loop.kinematics.trial_stages
+        self._trial_stages.clear()
+        # What the kinematics integrates, at an accepted state: the law's twist (the camera),
+        # or the joint velocities mapped from it (the arm).
+        self._rate_port = (loop.kinematics.GetInputPort("V_C") if loop.arm is None
+                           else loop.kinematics.GetOutputPort("joint_velocities"))
+        self._last_t = 0.0
         self._diagram = loop.diagram
         self._s_star = loop.s_star
         self._finite_image = not scenario.infinite_image_plane()
@@ -80,8 +92,57 @@ class Termination:
         context = self._kinematics.GetMyContextFromRoot(root_context)
         state = self._state_port.Eval(context)
         q = self._q_port.Eval(context) if self._q_port is not None else None
-        found = self.check(state, root_context.get_time(), q)
+        t = root_context.get_time()
+        fault = self._trial_stages.fault
+        self._trial_stages.clear()  # the step is accepted
+        step, self._last_t = t - self._last_t, t
+        found = self.check(state, t, q)
+        if found is not None and found[0] == "diverged" and fault is not None:
+            found = ("diverged", f"{found[1]}; a stage of the step met: {fault.error} "
+                                 "(a step without error control cannot be retried smaller)")
+        if found is None and fault is not None and step <= BOUNDARY_STEP * max(1.0, abs(t)):
+            # Each step past here is rejected and the accepted ones vanish: the trajectory has
+            # reached degenerate geometry.
+            found = (fault.reason, f"{fault.error} at t = {fault.time_s:.6g} s (the "
+                                   "trajectory reached it: no step past it could be taken)")
+        if found is None:
+            found = self._check_law(context, t)
         if found is None:
             return EventStatus.Succeeded()
         self.reason, self.message = found
         return EventStatus.ReachedTermination(self._diagram, self.message)
+
+    def _check_law(self, context, t: float) -> tuple[str, str] | None:
+        """Degenerate geometry of the law (or the arm's mapping) at an accepted state."""
+        try:
+            rate = self._rate_port.Eval(context)
+        except DegenerateGeometryError as error:
+            return error.reason, f"{error} at t = {t:.4g} s"
+        except np.linalg.LinAlgError as error:
+            return "singular", f"linear algebra failed: {error} at t = {t:.4g} s"
+        if not np.all(np.isfinite(rate)):
+            return "diverged", f"the law's command is not finite at t = {t:.4g} s"
+        return None
+
+    def end_by(self, error: Exception, root_context) -> None:
+        """End the run with what stopped the simulator: degenerate geometry met at an accepted
+        state, or the integrator's failure to step past it (see drake_vs.trial_stages)."""
+        t = root_context.get_time()
+        fault = self._trial_stages.fault
+        state = self._kinematics.GetMyContextFromRoot(
+            root_context).get_continuous_state_vector().CopyToVector()
+        if not np.all(np.isfinite(state)):
+            self.reason = "diverged"
+            self.message = f"the camera state became non-finite at t = {t:.4g} s"
+            if fault is not None:
+                self.message += (f"; a stage of the step met: {fault.error} (a step without "
+                                 "error control cannot be retried smaller)")
+        elif isinstance(error, DegenerateGeometryError):
+            self.reason, self.message = error.reason, f"{error} at t = {t:.4g} s"
+        elif fault is not None:  # the trajectory reached degenerate geometry
+            self.reason, self.message = fault.reason, (
+                f"{fault.error} at t = {fault.time_s:.4g} s (no step past it could be taken)")
+        else:
+            first_line = str(error).strip().splitlines()[0]
+            self.reason, self.message = "diverged", f"integrator failed: {first_line}"
+

@@ -9,7 +9,8 @@ from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSys
 
 from drake_vs.arm.mapping import damped_least_squares, differential_ik, dik_parameters
 from drake_vs.arm.model import ArmModel
-from drake_vs.kinematics import pose_state
+from drake_vs.kinematics import pose_state, state_prerequisites
+from drake_vs.trial_stages import TrialStages
 
 
 class ArmKinematics(LeafSystem):
@@ -35,6 +36,7 @@ class ArmKinematics(LeafSystem):
                  dls_max_damping: float = 0.05, dls_singular_value_threshold: float = 0.05,
                  dik_time_step_s: float = 0.01) -> None:
         super().__init__()
+        self.trial_stages = TrialStages()  # as CameraKinematics's
         self._model = model
         n = model.num_joints
         self._mapping = mapping
@@ -48,13 +50,13 @@ class ArmKinematics(LeafSystem):
         self._V_C = self.DeclareVectorInputPort("V_C", 6)
         self.DeclareAbstractOutputPort(
             "X_WC", lambda: AbstractValue.Make(RigidTransform()), self._calc_X_WC,
-            prerequisites_of_calc={self.xc_ticket()})
+            prerequisites_of_calc=state_prerequisites(self))
         self.DeclareVectorOutputPort("camera_state", 7, self._calc_camera_state,
-                                     prerequisites_of_calc={self.xc_ticket()})
+                                     prerequisites_of_calc=state_prerequisites(self))
         self.DeclareStateOutputPort("joint_positions", ContinuousStateIndex(state_index))
         self._joint_velocities = self.DeclareVectorOutputPort(
             "joint_velocities", n, self._calc_joint_velocities,
-            prerequisites_of_calc={self.xc_ticket(), self._V_C.ticket()})
+            prerequisites_of_calc=state_prerequisites(self) | {self._V_C.ticket()})
 
     @property
     def model(self) -> ArmModel:
@@ -80,4 +82,6 @@ class ArmKinematics(LeafSystem):
         output.SetFromVector(self.joint_velocities(self._q(context), self._V_C.Eval(context)))
 
     def DoCalcTimeDerivatives(self, context, derivatives) -> None:
-        derivatives.get_mutable_vector().SetFromVector(self._joint_velocities.Eval(context))
+        rate = self.trial_stages.derivatives(
+            context, lambda: self._joint_velocities.Eval(context), self._model.num_joints)
+        derivatives.get_mutable_vector().SetFromVector(rate)

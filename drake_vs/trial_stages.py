@@ -1,0 +1,62 @@
+"""Degenerate geometry met at a trial stage of an integrator step, kept for the step's end.
+
+A Runge–Kutta step evaluates the derivatives at trial states that the step may reject. A
+law or a projection that is undefined at such a state (a point behind the camera, a singular
+interaction matrix) must not end the run there: the kinematics systems return non-finite
+derivatives instead, Drake's error-controlled integrators reject a step whose error estimate
+is not finite and retry it smaller, and the run's termination is decided on accepted states
+only (``drake_vs.termination``). What was met is kept here, so that a run that cannot step
+past it (the trajectory reaches the degenerate set) ends with its reason, not as a failure
+of the integrator.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+from collections.abc import Callable
+
+import numpy as np
+
+from drake_vs.geometry import DegenerateGeometryError
+
+
+@dc.dataclass
+class StageFault:
+    """Degenerate geometry met by a derivative evaluation at simulated time ``time_s``."""
+
+    error: DegenerateGeometryError
+    time_s: float
+
+    @property
+    def reason(self) -> str:
+        return self.error.reason
+
+
+class TrialStages:
+    """The last degeneracy met by the derivative evaluations since the last accepted step."""
+
+    def __init__(self) -> None:
+        self.fault: StageFault | None = None
+
+    def clear(self) -> None:
+        """Forget what the evaluations met (at an accepted step, or a new run)."""
+        self.fault = None
+
+    def derivatives(self, context, rate: Callable[[], np.ndarray], size: int) -> np.ndarray:
+        """``rate()``, or ``size`` NaNs (which make the integrator reject the step) when it
+        meets degenerate geometry or is not finite; what it met is kept in ``fault``."""
+        try:
+            value = rate()
+            if np.all(np.isfinite(value)):
+                return value
+            fault = StageFault(DegenerateGeometryError(
+                "the law's command is not finite", reason="diverged"), context.get_time())
+        except DegenerateGeometryError as error:
+            fault = StageFault(error, context.get_time())
+        except np.linalg.LinAlgError as error:  # e.g. an SVD of a non-finite trial state
+            fault = StageFault(DegenerateGeometryError(
+                f"linear algebra failed: {error}", reason="singular"), context.get_time())
+        # A non-finite trial state follows from an earlier stage's fault: keep that one.
+        if self.fault is None or fault.reason != "diverged":
+            self.fault = fault
+        return np.full(size, np.nan)
