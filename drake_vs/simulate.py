@@ -24,6 +24,7 @@ from drake_vs.arm.model import ArmModel
 from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config import Scenario
 from drake_vs.config_key import config_key
+from drake_vs.config_types import plain
 from drake_vs.dense_output import hermite, hermite_state
 from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
@@ -165,6 +166,7 @@ def run(*, scenario: Scenario) -> RunResult:
             simulated).
     """
     scenario.validate()
+    scenario = plain(scenario)  # numpy scalars as Python numbers
     return runner_for(scenario)._run(scenario)
 
 
@@ -178,22 +180,19 @@ def _advance(simulator: Simulator, loop: ServoLoop, start: Start, termination: T
     if start.failure is not None:
         termination.reason, termination.message = "unreachable", start.failure
         return
+    loop.prime_sensor(simulator.get_mutable_context())
     status = termination(simulator.get_context())
     if status.severity() == EventStatus.Severity.kReachedTermination:
         return
-    loop.prime_sensor(simulator.get_mutable_context())
     try:
         simulator.Initialize()
         simulator.AdvanceTo(horizon_s)
     except DegenerateGeometryError as error:
-        termination.reason, termination.message = error.reason, str(error)
-    except RuntimeError as error:
-        # The integrator gives up (a step below its minimum size) when the state runs away
-        # faster than it can resolve: the run diverged. Any other error is a bug: re-raise.
+        termination.end_by(error, simulator.get_context())
+    except RuntimeError as error:  # the integrator gave up on a step; any other is a bug
         if "step" not in str(error):
             raise
-        first_line = str(error).strip().splitlines()[0]
-        termination.reason, termination.message = "diverged", f"integrator failed: {first_line}"
+        termination.end_by(error, simulator.get_context())
 
 
 def _trajectories(loop: ServoLoop, start: Start, root_context
