@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
+from drake_vs.files import check_output_path
 from drake_vs.methods import METHODS
 from drake_vs.presentation.render import RenderError, stale_method_diagrams, write_method_diagrams
 from drake_vs.presentation.reproduce import EXPERIMENTS, experiment, reproduce
@@ -137,8 +138,11 @@ def _command_plot(args: argparse.Namespace) -> int:
 def _command_replay(args: argparse.Namespace) -> int:
     from drake_vs.presentation.replay import write_replay
 
-    scenarios = [_scenario(args, method) for method in _methods(args)]
-    args.html.parent.mkdir(parents=True, exist_ok=True)  # fail before simulating
+    methods = _methods(args)
+    if not methods:
+        raise ConfigError("replay needs at least one law (--method)")
+    scenarios = [_scenario(args, method) for method in methods]
+    check_output_path(args.html)  # fail before simulating
     path = write_replay(args.html, [run(scenario=s) for s in scenarios])
     print(path)
     return 0

@@ -9,7 +9,6 @@ import math
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_dump
 from pydrake.math import RigidTransform
@@ -17,17 +16,15 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config_types import check_fields, fixed_pose, plain
 from drake_vs.control.ibvs import DEPTH_MODES
+from drake_vs.cost import Limits, check_cost, estimate_cost
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import check_target_for
 from drake_vs.methods import METHODS, check_methods
+from drake_vs.simulator_settings import check_simulator_config, default_simulator_config
 from drake_vs.tasks import TASKS, check_task
 from drake_vs.yaml_layers import layer_yaml, renamed_field_error
-
-
-def default_simulator_config() -> SimulatorConfig:
-    """SPEC §2: Dormand–Prince 5(4) (like Simulink's ode45), max step 0.1 s, accuracy 1e-4."""
-    return SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.1, accuracy=1e-4)
 
 
 def default_X_OD() -> Transform:
@@ -65,6 +62,9 @@ class Sensor:
                              f"{self.latency_frames!r}")
         if self.latency_frames > 0 and self.frame_period_s is None:
             raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
+        if not 0 <= self.noise_seed < 2**63:
+            raise ValueError(f"sensor.noise_seed must be a whole number >= 0, got "
+                             f"{self.noise_seed!r}")
 
 
 @dc.dataclass
@@ -138,6 +138,9 @@ class Scenario:
     # None: the camera is a free body driven by V_C (the paper). Otherwise the camera rides
     # on the flange of this arm: V_C is mapped to joint velocities.
     arm: ArmConfig | None = None
+    # The most this run may cost (integrator steps, memory); a scenario that could cost more
+    # is refused before it runs (drake_vs.cost).
+    limits: Limits = dc.field(default_factory=Limits)
 
     def goal_pose(self) -> RigidTransform:
         """X_OD as a RigidTransform."""
@@ -164,6 +167,7 @@ class Scenario:
         """Raise ConfigError naming the first invalid field. What needs a built system (the
         law's demands on the target and goal, the arm's model and reach) is checked where the
         loop is built (``drake_vs.diagram``)."""
+        check_fields(self)
         check_methods([self.method])
         try:
             check_task(self.task, float(self.amount))
@@ -183,12 +187,7 @@ class Scenario:
         if not (math.isfinite(self.goal_distance_scale) and self.goal_distance_scale > 0):
             raise ConfigError(f"goal_distance_scale must be > 0, got {self.goal_distance_scale}")
         if self.X_DC_initial is not None:
-            try:
-                X_DC = self.X_DC_initial.GetDeterministicValue()
-            except Exception as error:
-                raise ConfigError(f"X_DC_initial: {error}") from None
-            if not np.all(np.isfinite(X_DC.GetAsMatrix4())):
-                raise ConfigError("X_DC_initial must be finite")
+            fixed_pose(self.X_DC_initial, "X_DC_initial")
         if self.goal_distance_estimate_m is not None and not (
             math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
         ):
@@ -203,14 +202,13 @@ class Scenario:
             "simulator_config.accuracy": self.simulator_config.accuracy,
         }
         for name, value in positive.items():
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            if not (math.isfinite(value) and value > 0):
                 raise ConfigError(f"{name} must be a finite positive number, got {value!r}")
-        try:
-            X_OD = self.goal_pose()
-        except Exception as error:  # Drake raises RuntimeError for a malformed transform.
-            raise ConfigError(f"X_OD: {error}") from None
-        if not np.all(np.isfinite(X_OD.GetAsMatrix4())):
-            raise ConfigError("X_OD: the goal pose must be finite")
+        if self.gain > MAX_GAIN:
+            raise ConfigError(f"gain must be at most {MAX_GAIN:g} 1/s (a time constant of "
+                              f"{1 / MAX_GAIN:g} s), got {self.gain:g}")
+        check_simulator_config(self.simulator_config)
+        X_OD = fixed_pose(self.X_OD, "X_OD")
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
         try:
@@ -222,6 +220,28 @@ class Scenario:
                 self.arm.validate()
             except ValueError as error:
                 raise ConfigError(str(error)) from None
+        self._check_cost()
+
+    def _check_cost(self) -> None:
+        """Refuse a run that could cost more than ``limits`` (drake_vs.cost)."""
+        self.limits.validate()
+        sensor, step = self.sensor, self.simulator_config.max_step_size
+        framed = sensor.frame_period_s is not None and sensor.frame_period_s < step
+        joints = 0 if self.arm is None else len(self.arm.goal_joint_positions_deg)
+        cost = estimate_cost(horizon_s=self.horizon_s, max_step_size_s=step,
+                             frame_period_s=sensor.frame_period_s,
+                             latency_frames=sensor.latency_frames,
+                             points=len(self.target.points_O), joints=joints)
+        check_cost(cost, self.limits,
+                   step_field="sensor.frame_period_s" if framed
+                   else "simulator_config.max_step_size",
+                   step_s=sensor.frame_period_s if framed else step,
+                   horizon_s=self.horizon_s, latency_frames=sensor.latency_frames)
+
+
+# The largest gain λ a scenario may set, 1/s: beyond it a run's time constant falls towards
+# the integrator's smallest steps.
+MAX_GAIN = 1e6
 
 
 def load_scenario(
@@ -257,7 +277,7 @@ def scenario_with(base: Scenario | None = None, **overrides: Any) -> Scenario:
         )
     nested = {key: value for key, value in overrides.items() if isinstance(value, dict)}
     direct = {key: value for key, value in overrides.items() if key not in nested}
-    scenario = dc.replace(scenario, **direct)
+    scenario = plain(dc.replace(scenario, **direct))
     if nested:
         scenario = load_scenario(data=yaml_dump(nested), defaults=scenario)
     return scenario

@@ -73,6 +73,15 @@ def _destination(path: Path, create_parents: bool) -> tuple[Path, int | None]:
     return target, None if mode is None else stat.S_IMODE(mode)
 
 
+def check_output_path(path: Path) -> Path:
+    """The file that writing ``path`` would replace, checked before any work is done.
+
+    Raises:
+        OutputPathError: as ``write_bytes_atomically`` with ``create_parents=False``.
+    """
+    return _destination(Path(path), create_parents=False)[0]
+
+
 def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = True) -> Path:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
 

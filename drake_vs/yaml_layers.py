@@ -45,5 +45,7 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             name for name in RENAMED_FIELDS if f"'{name}'" in first_line)
         if renamed is not None:
             raise renamed from None
+        if isinstance(error, AssertionError):  # pydrake's: a value where fields belong
+            first_line = f"expected a mapping of fields, got {first_line}"
         raise ConfigError(f"{what}: {first_line}") from None
     return result

@@ -2,8 +2,11 @@
 
 import dataclasses as dc
 import math
+import numbers
 
 from pydrake.common.schema import Transform
+
+from drake_vs.config_types import fixed_pose
 
 MAPPINGS = ("dls", "dik")
 
@@ -56,16 +59,19 @@ class ArmConfig:
 
     def validate(self, num_joints: int | None = None) -> None:
         """Raise ValueError naming the first invalid field (joint counts once known)."""
+        fixed_pose(self.X_FC, "arm.X_FC")
+        if self.X_WB is not None:
+            fixed_pose(self.X_WB, "arm.X_WB")
         if self.mapping not in MAPPINGS:
             raise ValueError(f"unknown arm.mapping {self.mapping!r}; choose one of: "
                              + ", ".join(MAPPINGS))
         for name in ("dls_max_damping", "dls_singular_value_threshold"):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+            if not (isinstance(value, numbers.Real) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"arm.{name} must be a finite number >= 0, got {value!r}")
         for name in ("dik_time_step_s", "limit_reached_margin"):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
                 raise ValueError(f"arm.{name} must be a finite positive number, got {value!r}")
         lists = {"goal_joint_positions_deg": self.goal_joint_positions_deg,
                  "initial_joint_positions_deg": self.initial_joint_positions_deg,
@@ -73,7 +79,7 @@ class ArmConfig:
         for name, values in lists.items():
             if values is None:
                 continue
-            if not all(isinstance(v, int | float) and math.isfinite(v) for v in values):
+            if not all(isinstance(v, numbers.Real) and math.isfinite(v) for v in values):
                 raise ValueError(f"arm.{name} must hold finite numbers")
             if num_joints is not None and len(values) != num_joints:
                 raise ValueError(f"arm.{name} needs {num_joints} values (one per joint), "

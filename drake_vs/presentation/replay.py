@@ -205,5 +205,5 @@ def replay_html(results: list[RunResult]) -> str:
 
 def write_replay(path: Path, results: list[RunResult]) -> Path:
     """Write the replay HTML atomically; the path."""
-    write_text_atomically(Path(path), replay_html(results))
+    write_text_atomically(Path(path), replay_html(results), create_parents=False)
     return Path(path)

@@ -1,0 +1,120 @@
+"""Checking a configuration's values against its dataclasses' field types, one line per error.
+
+YAML loading (``yaml_load_typed``) checks types itself; a configuration built in Python
+(``Scenario(gain="2")``, ``scenario_with(camera=3)``) is checked here, so that the Python API
+raises the same ``ConfigError`` as the command line. numpy's scalars count as the Python
+numbers they stand for; a boolean is only ``True`` or ``False`` (never the text ``"no"``).
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import functools
+import numbers
+import types
+import typing
+from typing import Any
+
+import numpy as np
+from pydrake.common.schema import Transform
+from pydrake.math import RigidTransform
+
+from drake_vs.errors import ConfigError
+
+_NONE = type(None)
+
+
+@functools.cache
+def _hints(cls: type) -> dict[str, Any]:
+    return typing.get_type_hints(cls)
+
+
+def _describe(hint: Any) -> str:
+    """A type hint in words."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        words = [_describe(a) for a in args if a is not _NONE]
+        text = " or ".join(words)
+        return f"{text} or null" if _NONE in args else text
+    if origin is list:
+        return f"a list of ({_describe(args[0])})" if args else "a list"
+    return {bool: "true or false", int: "a whole number", float: "a number",
+            str: "a text"}.get(hint, f"a {getattr(hint, '__name__', hint)}")
+
+
+def _matches(value: Any, hint: Any) -> bool:
+    """Whether ``value`` has the type ``hint`` (elements of lists included)."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if hint is Any:
+        return True
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(value, a) for a in args)
+    if hint is _NONE:
+        return value is None
+    if hint is bool:
+        return isinstance(value, bool | np.bool_)
+    if hint is int:
+        return isinstance(value, numbers.Integral) and not isinstance(value, bool | np.bool_)
+    if hint is float:
+        return isinstance(value, numbers.Real) and not isinstance(value, bool | np.bool_)
+    if origin is list:
+        if not isinstance(value, list | tuple | np.ndarray):
+            return False
+        return not args or all(_matches(v, args[0]) for v in value)
+    return isinstance(value, origin or hint)
+
+
+def check_fields(config: Any, prefix: str = "") -> None:
+    """Raise ConfigError naming the first field of the dataclass ``config`` (and of the
+    dataclasses in it) whose value does not have the field's type."""
+    for field in dc.fields(config):
+        name, value = f"{prefix}{field.name}", getattr(config, field.name)
+        hint = _hints(type(config))[field.name]
+        if not _matches(value, hint):
+            shown = repr(value)
+            shown = shown if len(shown) <= 60 else shown[:57] + "..."
+            raise ConfigError(f"{name} must be {_describe(hint)}, got {shown}")
+        if dc.is_dataclass(value):
+            check_fields(value, prefix=f"{name}.")
+
+
+def fixed_pose(transform: Transform, name: str) -> RigidTransform:
+    """The RigidTransform of a fixed (deterministic, finite) schema Transform.
+
+    Raises:
+        ConfigError: naming ``name`` for a random transform (``!UniformVector``, ``!Uniform``,
+            ``!Gaussian``), a frame other than the default, or values that are not finite.
+    """
+    try:
+        deterministic = transform.IsDeterministic()
+    except (Exception, SystemExit) as error:  # Drake's failed checks may exit
+        raise ConfigError(f"{name}: {str(error).strip().splitlines()[0]}") from None
+    if not deterministic:
+        raise ConfigError(f"{name} must be a fixed pose, not a random one (no !Uniform, "
+                          "!UniformVector or !Gaussian)")
+    if transform.base_frame not in (None, "", "world"):
+        raise ConfigError(f"{name}: base_frame is not supported (got {transform.base_frame!r})")
+    try:
+        X = transform.GetDeterministicValue()
+    except (Exception, SystemExit) as error:
+        raise ConfigError(f"{name}: {str(error).strip().splitlines()[0]}") from None
+    if not np.all(np.isfinite(X.GetAsMatrix4())):
+        raise ConfigError(f"{name} must be finite")
+    return X
+
+
+def plain(config: Any) -> Any:
+    """A copy of a dataclass configuration with numpy scalars made Python numbers."""
+    if dc.is_dataclass(config) and not isinstance(config, type):
+        return dc.replace(config, **{f.name: plain(getattr(config, f.name))
+                                     for f in dc.fields(config) if f.init})
+    if isinstance(config, np.bool_):
+        return bool(config)
+    if isinstance(config, np.integer):
+        return int(config)
+    if isinstance(config, np.floating):
+        return float(config)
+    if isinstance(config, list | tuple | np.ndarray):
+        return [plain(v) for v in config]
+    return config
+
