@@ -2,9 +2,8 @@
 
 A loop is built once and run many times: ``run`` keeps the loops it built (``ServoRunner``),
 keyed by everything in the scenario but its start, and runs a scenario by setting its
-initial state in that loop's context and re-initialising the simulator. pydrake never frees
-a diagram of Python systems, so building one per run would grow the process by about
-650 kB a run; reuse keeps it flat.
+initial state in that loop's context and re-initialising the simulator (pydrake never frees
+a diagram of Python systems: one per run would grow the process by about 650 kB a run).
 """
 
 from __future__ import annotations
@@ -22,7 +21,7 @@ from drake_vs import metrics
 from drake_vs.arm.metrics import ArmMetrics
 from drake_vs.arm.model import ArmModel
 from drake_vs.arm.run_metrics import arm_run_metrics
-from drake_vs.config import Scenario
+from drake_vs.config import ConfigError, Scenario
 from drake_vs.config_key import config_key
 from drake_vs.config_types import plain
 from drake_vs.dense_output import hermite, hermite_state
@@ -165,6 +164,8 @@ def run(*, scenario: Scenario) -> RunResult:
         ConfigError: if the scenario is invalid, or no loop can be built for it (nothing is
             simulated).
     """
+    if not isinstance(scenario, Scenario):
+        raise ConfigError(f"run needs a Scenario, got {type(scenario).__name__}")
     scenario.validate()
     scenario = plain(scenario)  # numpy scalars as Python numbers
     return runner_for(scenario)._run(scenario)

@@ -1,10 +1,12 @@
 """Typed configurations layered from YAML: defaults, then a file, then texts, each through
 Drake's ``yaml_load_typed`` (the idiom of Drake's ``hardware_sim`` example)."""
 
+import dataclasses as dc
+import typing
 from collections.abc import Iterable
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load_typed
+from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
 from drake_vs.errors import ConfigError
 
@@ -47,5 +49,45 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             raise renamed from None
         if isinstance(error, AssertionError):  # pydrake's: a value where fields belong
             first_line = f"expected a mapping of fields, got {first_line}"
+        field = _failing_field(schema, result, filename, texts)
+        if field is not None and f"'{field.rsplit('.', 1)[-1]}'" not in first_line:
+            first_line = f"{field}: {first_line}"
         raise ConfigError(f"{what}: {first_line}") from None
     return result
+
+
+def _failing_field(schema, defaults, filename, texts) -> str | None:
+    """The dotted name of the first field whose value alone does not load (for the error
+    message: Drake's and PyYAML's often name only the value), if one can be found."""
+    try:
+        layers = ([Path(filename).read_text(encoding="utf-8")] if filename is not None
+                  else []) + list(texts)
+        for text in layers:
+            found = _first_bad_field(schema, defaults, yaml_load_data(data=text), "")
+            if found is not None:
+                return found
+    except Exception:
+        return None
+    return None
+
+
+def _first_bad_field(schema, defaults, data, prefix: str) -> str | None:
+    if not isinstance(data, dict) or not dc.is_dataclass(schema):
+        return None
+    hints = typing.get_type_hints(schema)
+    for key, value in data.items():
+        try:
+            yaml_load_typed(schema=schema, data=yaml_dump({key: value}), defaults=defaults)
+            continue
+        except Exception:
+            pass
+        nested = [t for t in (typing.get_args(hints.get(key)) or (hints.get(key),))
+                  if dc.is_dataclass(t)]
+        if nested and isinstance(value, dict):
+            inner = getattr(defaults, key, None)
+            found = _first_bad_field(nested[0], inner if inner is not None else nested[0](),
+                                     value, f"{prefix}{key}.")
+            if found is not None:
+                return found
+        return f"{prefix}{key}"
+    return None
