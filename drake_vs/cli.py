@@ -128,6 +128,8 @@ def _command_plot(args: argparse.Namespace) -> int:
     if len(methods) != 1:
         raise ConfigError("plot takes one --method")
     scenario = _scenario(args, methods[0])
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError(f"--out {args.out} is not a folder")
     args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
     result = run(scenario=scenario)
     for path in write_plots(result, args.out):

@@ -117,6 +117,7 @@ class ServoRunner:
             raise ValueError("this ServoRunner's loop was built for another scenario")
         return self._run(scenario)
 
+    @np.errstate(over="ignore", invalid="ignore", divide="ignore")  # reasons, not warnings
     def _run(self, scenario: Scenario) -> RunResult:
         wall_start = time.perf_counter()
         loop, simulator = self.loop, self.simulator
@@ -149,8 +150,7 @@ def runner_for(scenario: Scenario) -> ServoRunner:
     key = loop_key(scenario)
     runner = _RUNNERS.get(key)
     if runner is None:
-        runner = ServoRunner(scenario)
-        _RUNNERS[key] = runner
+        runner = _RUNNERS[key] = ServoRunner(scenario)
         if len(_RUNNERS) > MAX_RUNNERS:
             _RUNNERS.popitem(last=False)
     _RUNNERS.move_to_end(key)

@@ -34,11 +34,14 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
     result = defaults
     try:
         if filename is not None:
-            if not Path(filename).is_file():
+            if not Path(filename).exists():
                 raise ConfigError(f"no such {what} file: {filename}")
+            if not Path(filename).is_file():
+                raise ConfigError(f"the {what} file {filename} is not a regular file")
             result = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
         for text in texts:
-            result = yaml_load_typed(schema=schema, data=text, defaults=result)
+            if text.strip():  # an empty text changes nothing
+                result = yaml_load_typed(schema=schema, data=text, defaults=result)
     except ConfigError:
         raise
     except Exception as error:  # yaml_load_typed raises RuntimeError, PyYAML its own errors.
@@ -47,6 +50,8 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             name for name in RENAMED_FIELDS if f"'{name}'" in first_line)
         if renamed is not None:
             raise renamed from None
+        if isinstance(error, UnicodeDecodeError):
+            raise ConfigError(f"the {what} file {filename} is not UTF-8 text") from None
         if isinstance(error, AssertionError):  # pydrake's: a value where fields belong
             first_line = f"expected a mapping of fields, got {first_line}"
         field = _failing_field(schema, result, filename, texts)

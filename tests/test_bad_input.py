@@ -118,3 +118,21 @@ def test_a_bad_integration_scheme_on_the_command_line_exits_2(capsys):
     assert status == 2
     error = capsys.readouterr().err
     assert "integration_scheme" in error and error.count("\n") == 1
+
+
+def test_configuration_files_that_are_not_yaml_text_are_one_line(tmp_path, capsys):
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\x00\x01\xff")
+    listed = tmp_path / "list.yaml"
+    listed.write_text("[1, 2]\n")
+    common = ["run", "--method", "pbvs", "--task", "general-motion", "--amount", "10"]
+    for config, expected in ((tmp_path, "not a regular file"), (binary, "not UTF-8 text"),
+                             (listed, "should have been a dict")):
+        assert cli.main([*common, "--config", str(config)]) == 2
+        error = capsys.readouterr().err
+        assert expected in error and error.count("\n") == 1
+    assert cli.main([*common, "--set", "{sensor: {latency_frames: abc}}"]) == 2
+    assert "sensor.latency_frames" in capsys.readouterr().err
+    assert cli.main(["plot", "--method", "pbvs", "--task", "general-motion", "--amount",
+                     "10", "--out", str(binary)]) == 2
+    assert "is not a folder" in capsys.readouterr().err
