@@ -26,12 +26,11 @@ def pose_from_state(state: np.ndarray) -> RigidTransform:
         DegenerateGeometryError: (``diverged``) for a state that is not finite or whose
             quaternion cannot be normalised.
     """
-    q = state[:4]
-    scale = float(np.max(np.abs(q))) if np.all(np.isfinite(state)) else 0.0
-    if not (math.isfinite(scale) and scale > 0.0):
+    values = state.tolist()
+    norm = math.hypot(*values[:4])  # without overflow
+    if not (0.0 < norm < math.inf and math.isfinite(sum(values[4:7]))):
         raise DegenerateGeometryError("the camera state is not finite", reason="diverged")
-    q = q / scale
-    return RigidTransform(RotationMatrix(Quaternion(q / np.linalg.norm(q))), state[4:7])
+    return RigidTransform(RotationMatrix(Quaternion(state[:4] / norm)), state[4:7])
 
 
 def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:

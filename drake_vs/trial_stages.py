@@ -13,6 +13,7 @@ of the integrator.
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -47,7 +48,7 @@ class TrialStages:
         meets degenerate geometry or is not finite; what it met is kept in ``fault``."""
         try:
             value = rate()
-            if np.all(np.isfinite(value)):
+            if math.isfinite(sum(value.tolist())):  # (a sum that overflows counts as not)
                 return value
             fault = StageFault(DegenerateGeometryError(
                 "the law's command is not finite", reason="diverged"), context.get_time())
