@@ -25,14 +25,26 @@ from pydrake.math import RigidTransform
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.config import Scenario, scenario_with
+from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
 from drake_vs.studies.executors import Executor, ProcessPool, run_specs
 from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses
 from drake_vs.studies.specs import RunSpec, setup_text
 from drake_vs.studies.statistics import wilson_interval
-from drake_vs.studies.sweeps import Sweeps
+from drake_vs.studies.sweeps import (
+    MAX_RUNS,
+    Sweeps,
+    check_count,
+    check_runs,
+    check_scenario,
+    check_seed,
+)
 from drake_vs.studies.tables import run_row
-from drake_vs.tasks import TASKS
+from drake_vs.tasks import TASKS, check_task
+
+# The scene scales an arm study may use: from a millimetre-sized scene to a 150 m goal
+# distance.
+SCENE_SCALES = (1e-3, 100.0)
 
 
 def scaled_scene(scenario: Scenario, scale: float) -> Scenario:
@@ -64,14 +76,47 @@ class ArmStudy:
     random_poses: int = 300
     seed: int = 2004
 
-    def validate(self) -> None:
-        if not (math.isfinite(self.scene_scale) and self.scene_scale > 0):
-            raise ConfigError(f"arm.scene_scale must be > 0, got {self.scene_scale!r}")
-        self.sampling().validate()
+    # The most runs the arm study may make (its laws × the sweeps' amounts and the random
+    # poses); raise it to run a larger study.
+    max_runs: int = MAX_RUNS
+
+    def validate(self, study: Sweeps | None = None, prefix: str = "arm.") -> None:
+        """Raise ConfigError naming the first invalid field; with the benchmark ``study``
+        (already valid) its runs too: their number, scaled amounts and set-ups."""
+        check_fields(self, prefix)
+        if not (SCENE_SCALES[0] <= self.scene_scale <= SCENE_SCALES[1]):
+            raise ConfigError(f"{prefix}scene_scale must be in [{SCENE_SCALES[0]:g}, "
+                              f"{SCENE_SCALES[1]:g}], got {self.scene_scale!r}")
+        check_count(self.random_poses, f"{prefix}random_poses")
+        check_seed(self.seed, f"{prefix}seed")
+        check_count(self.max_runs, f"{prefix}max_runs")
+        self.sampling().validate(prefix=f"{prefix}random poses' sampling.")
         try:
             self.arm.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
+        if study is None:
+            return
+        amounts = sum(len(sweep.resolved_amounts()) for sweep in study.tasks)
+        check_runs((amounts + self.random_poses) * len(study.methods),
+                   f"({amounts} amounts in tasks + {prefix}random_poses = "
+                   f"{self.random_poses}) × {len(study.methods)} methods",
+                   self.max_runs, f"{prefix}max_runs")
+        base = self.base(study)
+        for sweep in study.tasks:
+            for amount in sweep.resolved_amounts():
+                try:
+                    check_task(sweep.task, scaled_amount(sweep.task, amount, self.scene_scale))
+                except ValueError as error:
+                    raise ConfigError(f"{prefix}scene_scale = {self.scene_scale:g}: {error}"
+                                      ) from None
+            for method in study.methods:  # the task and amount change nothing else
+                check_scenario(base, f"{prefix[:-1]}: its scenario", method=method,
+                               task=sweep.task, amount=scaled_amount(
+                                   sweep.task, sweep.resolved_amounts()[0], self.scene_scale))
+        random_base = self.random_base(study)
+        for method in study.methods:
+            check_scenario(random_base, f"{prefix[:-1]}: its scenario", method=method)
 
     def sampling(self) -> PoseSampling:
         """The random poses' PoseSampling, its box scaled with the scene."""
@@ -129,7 +174,9 @@ def run_arm_study(arm_study: ArmStudy, study: Sweeps, *, results_dir: Path,
         ConfigError: for an invalid study, before anything runs.
     """
     start = time.perf_counter()
-    arm_study.validate()
+    if callable(getattr(study, "validate", None)):
+        study.validate()
+    arm_study.validate(study)
     sweeps = arm_study.sweep_specs(study)
     poses = arm_study.poses(study)
     randoms = arm_study.pose_specs(study, poses)

@@ -8,24 +8,39 @@ trajectories on one run are kept for its Fig. 7.
 """
 
 import dataclasses as dc
+import os
 import time
 from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
 
-from drake_vs.config import Scenario, layer_yaml, scenario_with
+from drake_vs.config import Scenario, layer_yaml
+from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
-from drake_vs.methods import METHODS, check_methods
+from drake_vs.methods import METHODS
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.executors import Executor, ProcessPool, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text
-from drake_vs.studies.sweeps import TaskSweep, default_sweeps
+from drake_vs.studies.sweeps import (
+    MAX_RUNS,
+    TaskSweep,
+    check_count,
+    check_laws,
+    check_runs,
+    check_scenario,
+    check_sweeps,
+    default_sweeps,
+)
 from drake_vs.studies.tables import run_row
-from drake_vs.tasks import TASKS
+from drake_vs.tasks import TASKS, check_task
 
 # The laws of the paper's own panels (its Figs. 2–7).
 PAPER_METHODS = ["pbvs", "shortest-path", "deguchi"]
+
+# The most worker processes a study may start: each loads pydrake (about 200 MB), and the
+# pool starts one per batch up to this; four per core of this machine.
+MAX_WORKERS = 4 * (os.cpu_count() or 1)
 
 
 @dc.dataclass
@@ -47,25 +62,43 @@ class Study:
     # Every law on an eye-in-hand PUMA 560 (drake_vs.studies.arm); None to leave it out.
     arm: ArmStudy | None = dc.field(default_factory=ArmStudy)
 
+    # The most runs the study may make (its laws × its tasks' amounts, and the arm study's
+    # own): they are built in memory before any runs; raise it to run a larger study.
+    max_runs: int = MAX_RUNS
+
     def validate(self) -> None:
-        """Raise ConfigError naming the first invalid field (every run's Scenario included)."""
-        check_methods([*self.methods, *self.paper_methods])
+        """Raise ConfigError naming the first invalid field (every run's Scenario included),
+        before a RunSpec is built."""
+        check_fields(self)
+        check_laws(self.methods, "methods")
+        check_laws(self.paper_methods, "paper_methods")
         if not set(self.paper_methods) <= set(self.methods):
             raise ConfigError("paper_methods must be among methods")
-        if not self.tasks:
-            raise ConfigError("tasks: a study needs at least one task")
-        if not (isinstance(self.workers, int) and self.workers >= 0):
-            raise ConfigError(f"workers must be a whole number >= 0, got {self.workers!r}")
-        for sweep in self.tasks:
-            if sweep.task not in TASKS:
-                raise ConfigError(f"unknown task {sweep.task!r}; choose one of: "
-                                  + ", ".join(TASKS))
-            if not sweep.resolved_amounts():
-                raise ConfigError(f"tasks: {sweep.task} has no amounts")
-        for method, task, amount in (*self.runs(), *self.trajectory_runs()):
-            scenario_with(self.scenario, method=method, task=task, amount=amount).validate()
+        check_count(self.workers, "workers", least=0, most=MAX_WORKERS)
+        amounts = check_sweeps(self.tasks, "tasks")
+        check_runs(amounts * len(self.methods),
+                   f"{amounts} amounts in tasks × {len(self.methods)} methods",
+                   self.max_runs, "max_runs")
+        if self.trajectory_task not in TASKS:
+            raise ConfigError(f"trajectory_task: unknown task {self.trajectory_task!r}; "
+                              "choose one of: " + ", ".join(TASKS))
+        try:
+            check_task(self.trajectory_task, float(self.trajectory_amount))
+        except ValueError as error:
+            raise ConfigError(f"trajectory_amount: {error}") from None
+        if self.scenario.X_DC_initial is not None:
+            raise ConfigError("scenario.X_DC_initial must be null: each run starts from its "
+                              "task and amount")
+        # A run's task and amount change only what check_sweeps checked: one run per law
+        # and task stands for the rest.
+        for method in self.methods:
+            for sweep in self.tasks:
+                check_scenario(self.scenario, "scenario", method=method, task=sweep.task,
+                               amount=sweep.resolved_amounts()[0])
+        for method, task, amount in self.trajectory_runs():
+            check_scenario(self.scenario, "scenario", method=method, task=task, amount=amount)
         if self.arm is not None:
-            self.arm.validate()
+            self.arm.validate(self)
 
     def runs(self) -> list[tuple[str, str, float]]:
         """(method, task, amount) of every run, in table order: task, then amount, then law."""
@@ -91,14 +124,17 @@ class Study:
 
 def load_study(*, filename: str | Path | None = None,
                data: str | Iterable[str] | None = None) -> Study:
-    """A Study from defaults, then a YAML file, then YAML text(s) (``yaml_load_typed``).
+    """A Study from defaults, then a YAML file, then YAML text(s) (``yaml_load_typed``),
+    validated.
 
     Raises:
-        ConfigError: for a missing file, an unknown field or a wrong type.
+        ConfigError: for a missing file, an unknown field, a wrong type or an invalid value.
     """
     texts = [data] if isinstance(data, str) else list(data or [])
-    return layer_yaml(Study, Study(), filename=filename, texts=texts,
-                      what="study configuration")
+    study = layer_yaml(Study, Study(), filename=filename, texts=texts,
+                       what="study configuration")
+    study.validate()
+    return study
 
 
 @dc.dataclass

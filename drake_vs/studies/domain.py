@@ -9,13 +9,18 @@ distribution), with the finite image plane, and why the others fail. The runs go
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import Scenario, scenario_with
-from drake_vs.methods import METHODS, check_methods
+from drake_vs.config import Scenario
+from drake_vs.config_types import check_fields
+from drake_vs.methods import METHODS
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.executors import Executor, run_specs
 from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses
 from drake_vs.studies.specs import RunSpec, setup_text
+from drake_vs.studies.sweeps import MAX_RUNS, check_count, check_laws, check_runs, check_scenario
 from drake_vs.studies.tables import run_row
+
+# The most bins of a success map's axis (the maps are drawn with bins × bins cells).
+MAX_MAP_BINS = 1000
 
 
 def _finite_image_scenario() -> Scenario:
@@ -39,14 +44,24 @@ class DomainStudy:
     map_rotation_bins: int = 6
     map_distance_bins: int = 6
 
-    def validate(self) -> None:
-        """Raise ConfigError naming the first invalid field (every law's set-up included)."""
-        check_methods(self.methods)
-        self.sampling.validate()
-        self.scenario.validate()
+    # The most runs the study may make (sampling.poses × its laws): they are built in memory
+    # before any runs; raise it to run a larger study.
+    max_runs: int = MAX_RUNS
+
+    def validate(self, prefix: str = "domain.") -> None:
+        """Raise ConfigError naming the first invalid field (every law's set-up included),
+        before a pose is drawn."""
+        check_fields(self, prefix)
+        check_laws(self.methods, f"{prefix}methods")
+        self.sampling.validate(prefix=f"{prefix}sampling.")
+        for name in ("map_rotation_bins", "map_distance_bins"):
+            check_count(getattr(self, name), f"{prefix}{name}", most=MAX_MAP_BINS)
+        check_runs(self.sampling.poses * len(self.methods),
+                   f"{prefix}sampling.poses = {self.sampling.poses} × "
+                   f"{len(self.methods)} methods", self.max_runs, f"{prefix}max_runs")
         for method in self.methods:  # every law can run on this set-up
-            scenario_with(self.scenario, method=method,
-                          estimator=self.estimator_for(method)).validate()
+            check_scenario(self.scenario, f"{prefix}scenario", method=method,
+                           estimator=self.estimator_for(method))
 
     def poses(self) -> list[StartPose]:
         return sample_poses(self.sampling, self.scenario)

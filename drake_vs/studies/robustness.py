@@ -6,13 +6,22 @@ d̂* of the goal distance (which the paper's hybrid law and the 2.5-D law of Mal
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import Scenario, load_scenario, scenario_with
+from drake_vs.config import Scenario, load_scenario
+from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
-from drake_vs.methods import METHODS, check_methods
+from drake_vs.methods import METHODS
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.executors import Executor, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text
-from drake_vs.studies.sweeps import TaskSweep
+from drake_vs.studies.sweeps import (
+    MAX_RUNS,
+    TaskSweep,
+    check_laws,
+    check_runs,
+    check_scenario,
+    check_sweeps,
+    check_unique,
+)
 from drake_vs.studies.tables import run_row
 
 
@@ -22,6 +31,12 @@ class Condition:
 
     label: str = "ideal"
     overrides: str = ""
+
+    def validate(self, prefix: str = "") -> None:
+        check_fields(self, prefix)
+        if not (self.label.strip() and self.label.isprintable()):
+            raise ConfigError(f"{prefix}label must be a printable name that is not empty "
+                              f"(it labels the condition's rows), got {self.label!r}")
 
 
 def _default_conditions() -> list[Condition]:
@@ -63,33 +78,63 @@ class RobustnessStudy:
     starts: list[TaskSweep] = dc.field(default_factory=_default_starts)
     conditions: list[Condition] = dc.field(default_factory=_default_conditions)
 
+    # The most runs the study may make (conditions × starts' amounts × laws): they are
+    # built in memory before any runs; raise it to run a larger study.
+    max_runs: int = MAX_RUNS
+
+    def validate(self, prefix: str = "robustness.") -> None:
+        """Raise ConfigError naming the first invalid field, condition or set-up."""
+        self._bases(prefix)
+
+    def _bases(self, prefix: str = "robustness.") -> list[tuple[Condition, Scenario]]:
+        """Each condition and its set-up, validated (with every law and start)."""
+        check_fields(self, prefix)
+        check_laws(self.methods, f"{prefix}methods")
+        amounts = check_sweeps(self.starts, f"{prefix}starts")
+        if not self.conditions:
+            raise ConfigError(f"{prefix}conditions: name at least one condition")
+        for i, condition in enumerate(self.conditions):
+            condition.validate(f"{prefix}conditions[{i}].")
+        check_unique([c.label for c in self.conditions], f"{prefix}conditions' labels")
+        check_runs(len(self.conditions) * amounts * len(self.methods),
+                   f"{len(self.conditions)} conditions × {amounts} amounts in starts × "
+                   f"{len(self.methods)} methods", self.max_runs, f"{prefix}max_runs")
+        if self.scenario.X_DC_initial is not None:
+            raise ConfigError(f"{prefix}scenario.X_DC_initial must be null: each run starts "
+                              "from its task and amount")
+        bases = []
+        for condition in self.conditions:
+            name = f"{prefix}condition {condition.label!r}"
+            try:
+                base = load_scenario(data=condition.overrides or "{}", defaults=self.scenario)
+            except ConfigError as error:
+                raise ConfigError(f"{name}: {error}") from None
+            changed = [field for field in ("method", "task", "amount")
+                       if getattr(base, field) != getattr(self.scenario, field)]
+            changed += ["X_DC_initial"] if base.X_DC_initial is not None else []
+            if changed:
+                raise ConfigError(f"{name} sets {', '.join(changed)}, which each run sets "
+                                  "itself (the study's methods and starts)")
+            for sweep in self.starts:  # a start's amount changes nothing else
+                for method in self.methods:
+                    check_scenario(base, name, method=method, task=sweep.task,
+                                   amount=sweep.resolved_amounts()[0])
+            bases.append((condition, base))
+        return bases
+
     def runs(self) -> list[tuple[Condition, RunSpec]]:
         """(condition, RunSpec) of every run, validated: each condition, start, then law.
 
         Raises:
-            ConfigError: naming the first invalid law, start or condition.
+            ConfigError: naming the first invalid field, law, start or condition.
         """
-        check_methods(self.methods)
-        if not self.starts or not self.conditions:
-            raise ConfigError("a robustness study needs starts and conditions")
         runs = []
-        for condition in self.conditions:
-            try:
-                base = load_scenario(data=condition.overrides or "{}", defaults=self.scenario)
-            except ConfigError as error:
-                raise ConfigError(f"condition {condition.label!r}: {error}") from None
+        for condition, base in self._bases():
             text = setup_text(base)
-            for sweep in self.starts:
-                for amount in sweep.resolved_amounts():
-                    for method in self.methods:
-                        try:
-                            scenario_with(base, method=method, task=sweep.task,
-                                          amount=amount).validate()
-                        except ConfigError as error:
-                            raise ConfigError(f"condition {condition.label!r}: {error}"
-                                              ) from None
-                        runs.append((condition, RunSpec.make(
-                            text, method=method, task=sweep.task, amount=amount)))
+            runs += [(condition, RunSpec.make(text, method=method, task=sweep.task,
+                                              amount=amount))
+                     for sweep in self.starts for amount in sweep.resolved_amounts()
+                     for method in self.methods]
         return runs
 
 
@@ -107,6 +152,7 @@ def run_robustness_study(study: RobustnessStudy, *, results_dir: Path, dask: Das
     Raises:
         ConfigError: for an invalid study, before anything runs.
     """
+    study.validate()
     dask.validate()
     runs = study.runs()
     outcome = run_specs([spec for _, spec in runs], results_dir=results_dir,

@@ -23,8 +23,10 @@ from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs.config import Scenario
+from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
 from drake_vs.projection import points_in_camera, project
+from drake_vs.studies.sweeps import check_count, check_seed
 
 
 @dc.dataclass
@@ -40,22 +42,32 @@ class PoseSampling:
     # Draws per pose before the region counts as empty (the target never in view).
     max_tries: int = 500
 
-    def validate(self) -> None:
-        if not (isinstance(self.poses, int) and self.poses >= 1):
-            raise ConfigError(f"sampling.poses must be >= 1, got {self.poses!r}")
+    def validate(self, prefix: str = "sampling.") -> None:
+        """Raise ConfigError naming the first invalid field (``prefix``: where it is)."""
+        check_fields(self, prefix)
+        check_count(self.poses, f"{prefix}poses")
+        check_seed(self.seed, f"{prefix}seed")
         for name in ("max_roll_deg", "max_tilt_deg"):
             value = getattr(self, name)
             if not (math.isfinite(value) and 0 <= value <= 180):
-                raise ConfigError(f"sampling.{name} must be in [0, 180], got {value!r}")
-        low, high = np.asarray(self.translation_min_m), np.asarray(self.translation_max_m)
-        if low.shape != (3,) or high.shape != (3,) or not np.all(np.isfinite([low, high])):
-            raise ConfigError("sampling.translation_min_m and translation_max_m need 3 finite "
-                              "values each")
-        if np.any(low > high):
-            raise ConfigError("sampling: empty translation box (translation_min_m > "
-                              "translation_max_m on some axis)")
-        if not (isinstance(self.max_tries, int) and self.max_tries >= 1):
-            raise ConfigError("sampling.max_tries must be >= 1")
+                raise ConfigError(f"{prefix}{name} must be in [0, 180], got {value!r}")
+        for name in ("translation_min_m", "translation_max_m"):
+            values = getattr(self, name)
+            if len(values) != 3 or not all(math.isfinite(v) and abs(v) <= MAX_TRANSLATION_M
+                                           for v in values):
+                raise ConfigError(f"{prefix}{name} needs 3 finite values of at most "
+                                  f"{MAX_TRANSLATION_M:g} m each, got {list(values)!r}")
+        if any(lo > hi for lo, hi in zip(self.translation_min_m, self.translation_max_m,
+                                         strict=True)):
+            raise ConfigError(f"{prefix}translation_min_m > translation_max_m on some axis: "
+                              "an empty translation box")
+        check_count(self.max_tries, f"{prefix}max_tries", most=MAX_TRIES)
+
+
+# The largest camera offset from the goal a sampling box may reach, m, and the most draws per
+# pose (an empty region costs max_tries draws, about 30 µs each, before it is reported).
+MAX_TRANSLATION_M = 1e4
+MAX_TRIES = 100_000
 
 
 @dc.dataclass(frozen=True)

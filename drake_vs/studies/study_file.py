@@ -4,6 +4,7 @@ import dataclasses as dc
 from pathlib import Path
 
 from drake_vs.config import layer_yaml
+from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy
@@ -18,16 +19,28 @@ class StudyFile:
     robustness: RobustnessStudy | None = None
     dask: DaskConfig = dc.field(default_factory=DaskConfig)
 
+    def validate(self) -> None:
+        """Raise ConfigError naming the first invalid field of either study or of dask,
+        before either study runs."""
+        check_fields(self)
+        if self.domain is None and self.robustness is None:
+            raise ConfigError("the study names no study: give domain: and/or robustness:")
+        if self.domain is not None:
+            self.domain.validate(prefix="domain.")
+        if self.robustness is not None:
+            self.robustness.validate(prefix="robustness.")
+        self.dask.validate()
+
 
 def load_study_file(*, filename: Path | None = None, data: list[str] | None = None
                     ) -> StudyFile:
     """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
 
     Raises:
-        ConfigError: for a missing file, an unknown field, a wrong type, or no study.
+        ConfigError: for a missing file, an unknown field, a wrong type, an invalid value,
+            or no study.
     """
     study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=data or [],
                        what="study configuration")
-    if study.domain is None and study.robustness is None:
-        raise ConfigError("the study names no study: give domain: and/or robustness:")
+    study.validate()
     return study
