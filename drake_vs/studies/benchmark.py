@@ -31,6 +31,7 @@ from drake_vs.studies.sweeps import (
     check_scenario,
     check_sweeps,
     default_sweeps,
+    yaml_texts,
 )
 from drake_vs.studies.tables import run_row
 from drake_vs.tasks import TASKS, check_task
@@ -130,8 +131,7 @@ def load_study(*, filename: str | Path | None = None,
     Raises:
         ConfigError: for a missing file, an unknown field, a wrong type or an invalid value.
     """
-    texts = [data] if isinstance(data, str) else list(data or [])
-    study = layer_yaml(Study, Study(), filename=filename, texts=texts,
+    study = layer_yaml(Study, Study(), filename=filename, texts=yaml_texts(data),
                        what="study configuration")
     study.validate()
     return study

@@ -9,6 +9,7 @@ from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy
 from drake_vs.studies.robustness import RobustnessStudy
+from drake_vs.studies.sweeps import yaml_texts
 
 
 @dc.dataclass
@@ -32,7 +33,7 @@ class StudyFile:
         self.dask.validate()
 
 
-def load_study_file(*, filename: Path | None = None, data: list[str] | None = None
+def load_study_file(*, filename: Path | None = None, data: str | list[str] | None = None
                     ) -> StudyFile:
     """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
 
@@ -40,7 +41,7 @@ def load_study_file(*, filename: Path | None = None, data: list[str] | None = No
         ConfigError: for a missing file, an unknown field, a wrong type, an invalid value,
             or no study.
     """
-    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=data or [],
+    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=yaml_texts(data),
                        what="study configuration")
     study.validate()
     return study

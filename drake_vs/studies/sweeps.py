@@ -32,7 +32,7 @@ class TaskSweep:
         if self.task not in TASKS:
             raise ConfigError(f"{prefix}task: unknown task {self.task!r}; choose one of: "
                               + ", ".join(TASKS))
-        if self.amounts is not None and not self.amounts:
+        if self.amounts is not None and not len(self.amounts):
             raise ConfigError(f"{prefix}amounts: {self.task} has no amounts (null for its "
                               "default sweep)")
         amounts = self.resolved_amounts()
@@ -65,10 +65,31 @@ def check_sweeps(sweeps: list[TaskSweep], name: str) -> int:
     return sum(len(sweep.resolved_amounts()) for sweep in sweeps)
 
 
+def yaml_texts(data, name: str = "data") -> list[str]:
+    """A loader's ``data`` (YAML text, or a list of texts) as a list of texts.
+
+    Raises:
+        ConfigError: for anything else.
+    """
+    texts = [data] if isinstance(data, str) else data
+    if texts is None:
+        return []
+    if not isinstance(texts, list | tuple):
+        raise ConfigError(f"{name} must be YAML text or a list of YAML texts, got "
+                          f"{type(data).__name__}")
+    for i, text in enumerate(texts):
+        if not isinstance(text, str):
+            raise ConfigError(f"{name}[{i}] must be YAML text, got {type(text).__name__}")
+    return list(texts)
+
+
 def check_laws(names: list[str], name: str) -> None:
     """Raise ConfigError unless ``names`` (field ``name``) are laws, at least one, each once."""
     if not names:
         raise ConfigError(f"{name}: name at least one law")
+    if len(names) > 1 and all(isinstance(n, str) and len(n) == 1 for n in names):
+        raise ConfigError(f"{name} must be a list of laws, e.g. [{''.join(names)}]; got the "
+                          f"letters {names!r}")
     try:
         check_methods(names)
     except ConfigError as error:
