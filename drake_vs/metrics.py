@@ -7,6 +7,7 @@ Arrays hold one row per logged sample: ``image_points`` is (n, 2N) pixels, ``p_W
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -55,6 +56,12 @@ def max_feature_excursion_px(image_points: np.ndarray, principal_point: np.ndarr
     """Max over samples and points of the distance from the principal point (NaN if behind)."""
     distances = pixel_errors(image_points, np.tile(principal_point, image_points.shape[1] // 2))
     return float(np.max(distances))
+
+
+def max_of_defined(values: np.ndarray) -> float:
+    """The largest value that is not NaN (NaN when none is), without numpy's warning."""
+    defined = values[~np.isnan(values)]
+    return float(defined.max()) if defined.size else math.nan
 
 
 def features_left_image(image_points: np.ndarray, image_size: np.ndarray) -> bool:

@@ -72,9 +72,9 @@ class RunResult:
             "amount": float(self.scenario.amount),
             **self.metrics.as_dict(),
             "termination_message": self.termination_message,
-            "initial_feature_excursion_px": float(np.nanmax(np.linalg.norm(
+            "initial_feature_excursion_px": metrics.max_of_defined(np.linalg.norm(
                 self.image_points[0].reshape(-1, 2)
-                - np.asarray(self.scenario.camera.principal_point_px), axis=1))),
+                - np.asarray(self.scenario.camera.principal_point_px), axis=1)),
             "simulated_time_s": float(self.t[-1]),
             "final_mean_pixel_error_px": float(
                 metrics.mean_pixel_error(self.image_points[-1:], self.s_star)[0]

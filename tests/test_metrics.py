@@ -62,3 +62,15 @@ def test_first_crossing_is_located_between_samples():
     assert crossing == pytest.approx(np.log(10), abs=1e-6)
     assert metrics.first_crossing_time(t, values, 1e-9, lambda s: 0.0) is None
     assert metrics.first_crossing_time(t, values, 20.0, lambda s: 0.0) == 0.0
+
+
+def test_max_of_defined_skips_nan_and_gives_nan_for_none():
+    import math
+    import warnings
+
+    from drake_vs.metrics import max_of_defined
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # numpy's nanmax would warn on an all-NaN slice
+        assert max_of_defined(np.array([1.0, np.nan, 3.0])) == 3.0
+        assert math.isnan(max_of_defined(np.array([np.nan, np.nan])))
