@@ -136,7 +136,8 @@ class ArmStudy:
 
     def poses(self, study: Sweeps) -> list[StartPose]:
         """The random starting poses."""
-        return sample_poses(self.sampling(), self.random_base(study))
+        return sample_poses(self.sampling(), self.random_base(study),
+                            "arm (random_poses, scene_scale)")
 
     def sweep_specs(self, study: Sweeps) -> list[RunSpec]:
         """The task sweeps' runs, in the benchmark table's order: task, amount, law."""

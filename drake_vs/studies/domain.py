@@ -64,7 +64,7 @@ class DomainStudy:
                            estimator=self.estimator_for(method))
 
     def poses(self) -> list[StartPose]:
-        return sample_poses(self.sampling, self.scenario)
+        return sample_poses(self.sampling, self.scenario, "domain.sampling")
 
     def estimator_for(self, method: str) -> str:
         if self.oracle_pose and "true" in METHODS[method].estimators:

@@ -102,7 +102,8 @@ def aim_at(direction_D: np.ndarray) -> RotationMatrix | None:
     return RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
 
 
-def sample_pose(sampling: PoseSampling, index: int, scenario: Scenario) -> StartPose:
+def sample_pose(sampling: PoseSampling, index: int, scenario: Scenario,
+                name: str = "sampling") -> StartPose:
     """Pose ``index`` of the distribution, with the target fully in view at the start.
 
     Raises:
@@ -132,10 +133,12 @@ def sample_pose(sampling: PoseSampling, index: int, scenario: Scenario) -> Start
             return StartPose(index, X_DC, math.degrees(angle_axis.angle()),
                              tuple(angle_axis.axis().tolist()), tuple(translation.tolist()),
                              float(np.linalg.norm(X_CO.translation())))
-    raise ConfigError(f"sampling: no draw in {sampling.max_tries} put the whole target in view "
-                      "(the sampling region is empty of valid starting poses)")
+    raise ConfigError(f"{name}: no draw in {sampling.max_tries} (max_tries) put the whole "
+                      "target in view (the sampling region is empty of valid starting poses)")
 
 
-def sample_poses(sampling: PoseSampling, scenario: Scenario) -> list[StartPose]:
-    """Poses 0 … ``sampling.poses`` − 1 of the distribution, on ``scenario``'s set-up."""
-    return [sample_pose(sampling, index, scenario) for index in range(sampling.poses)]
+def sample_poses(sampling: PoseSampling, scenario: Scenario, name: str = "sampling"
+                 ) -> list[StartPose]:
+    """Poses 0 … ``sampling.poses`` − 1 of the distribution, on ``scenario``'s set-up
+    (``name``: the sampling's field, for the error of an empty region)."""
+    return [sample_pose(sampling, index, scenario, name) for index in range(sampling.poses)]
