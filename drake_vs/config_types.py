@@ -39,7 +39,11 @@ def _describe(hint: Any) -> str:
     if origin is list:
         return f"a list of ({_describe(args[0])})" if args else "a list"
     return {bool: "true or false", int: "a whole number", float: "a number",
-            str: "a text"}.get(hint, f"a {getattr(hint, '__name__', hint)}")
+            str: "a text"}.get(hint, _article(getattr(hint, '__name__', str(hint))))
+
+
+def _article(name: str) -> str:
+    return f"{'an' if name[:1] in 'AEIOUaeiou' else 'a'} {name}"
 
 
 def _matches(value: Any, hint: Any) -> bool:

@@ -184,7 +184,12 @@ def _write_study(folder: Path, rows: list[dict], columns: list[str], figures_of,
 
 
 def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
-    """Run the file's studies; write each one's runs.csv, figures and REPORT.md."""
+    """Run the file's studies; write each one's runs.csv, figures and REPORT.md.
+
+    Raises:
+        ConfigError: when either study is invalid (checked before either runs).
+    """
+    study.validate()
     written = []
     if (domain := study.domain) is not None:
         folder = Path(out) / "domain"

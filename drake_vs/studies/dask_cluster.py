@@ -80,6 +80,10 @@ def check_seconds(name: str, value: object, *, optional: bool = False) -> None:
                           + (" or null" if optional else "") + f", got {value!r}")
 
 
+# The most LocalCluster worker processes a study may start on this machine.
+MAX_LOCAL_WORKERS = 4 * (os.cpu_count() or 1)
+
+
 @dc.dataclass
 class DaskConfig:
     """Where and how a study runs."""
@@ -113,6 +117,10 @@ class DaskConfig:
             if isinstance(value, bool) or not isinstance(value, int) or value < least:
                 raise ConfigError(f"dask.{name} must be a whole number >= {least}, "
                                   f"got {value!r}")
+        most = MAX_LOCAL_WORKERS
+        if self.workers > most:  # each LocalCluster worker is a process with pydrake loaded
+            raise ConfigError(f"dask.workers must be at most {most} (4 per core here), "
+                              f"got {self.workers}")
         check_seconds("connect_timeout_s", self.connect_timeout_s)
         check_seconds("stall_warning_s", self.stall_warning_s, optional=True)
         check_seconds("stall_stop_s", self.stall_stop_s, optional=True)

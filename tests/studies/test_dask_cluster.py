@@ -142,3 +142,11 @@ def test_an_address_distributed_cannot_connect_to_is_one_error(address):
     with pytest.raises(ConfigError, match=f"dask.scheduler '{address}': ") as error:
         connect(DaskConfig(scheduler=address, connect_timeout_s=2))
     assert "\n" not in str(error.value)
+
+
+def test_more_local_workers_than_the_machine_can_hold_are_refused():
+    from drake_vs.studies.dask_cluster import MAX_LOCAL_WORKERS
+
+    DaskConfig(workers=MAX_LOCAL_WORKERS).validate()
+    with pytest.raises(ConfigError, match="dask.workers must be at most"):
+        DaskConfig(workers=MAX_LOCAL_WORKERS + 1).validate()
