@@ -148,5 +148,5 @@ def test_more_local_workers_than_the_machine_can_hold_are_refused():
     from drake_vs.studies.dask_cluster import MAX_LOCAL_WORKERS
 
     DaskConfig(workers=MAX_LOCAL_WORKERS).validate()
-    with pytest.raises(ConfigError, match="dask.workers must be at most"):
+    with pytest.raises(ConfigError, match="workers must be at most"):
         DaskConfig(workers=MAX_LOCAL_WORKERS + 1).validate()
