@@ -4,6 +4,7 @@ run kept."""
 
 import os
 import signal
+import time
 
 import psutil
 import pytest
@@ -114,5 +115,19 @@ def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
     assert "2 of 2 worker processes alive (pid " in str(error.value)
     assert "the runs stored so far are kept" in str(error.value)
     assert len(list((tmp_path / "cache").glob("*.json"))) == len(stored) >= 1
-    # The stopped workers were killed, not waited for.
-    assert len(stopped) == 2 and not psutil.wait_procs(stopped, timeout=10)[1]
+    # The stopped workers were killed, not waited for. (Checked without reaping them: a
+    # worker reaped here would look alive to the pool's manager thread for ever.)
+    assert len(stopped) == 2 and all(_ends(worker) for worker in stopped)
+
+
+def _ends(process: psutil.Process, timeout_s: float = 10.0) -> bool:
+    """Whether ``process`` is dead or a zombie within ``timeout_s`` (never reaping it)."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            if process.status() == psutil.STATUS_ZOMBIE:
+                return True
+        except psutil.NoSuchProcess:
+            return True
+        time.sleep(0.05)
+    return False
