@@ -225,19 +225,14 @@ class Scenario:
     def _check_cost(self) -> None:
         """Refuse a run that could cost more than ``limits`` (drake_vs.cost)."""
         self.limits.validate()
-        sensor, step = self.sensor, self.simulator_config.max_step_size
-        framed = sensor.frame_period_s is not None and sensor.frame_period_s < step
+        sensor = self.sensor
         joints = 0 if self.arm is None else len(self.arm.goal_joint_positions_deg)
-        cost = estimate_cost(horizon_s=self.horizon_s, max_step_size_s=step,
-                             frame_period_s=sensor.frame_period_s,
-                             latency_frames=sensor.latency_frames,
-                             points=len(self.target.points_O), joints=joints)
-        check_cost(cost, self.limits,
-                   step_field="sensor.frame_period_s" if framed
-                   else "simulator_config.max_step_size",
-                   step_s=sensor.frame_period_s if framed else step,
-                   horizon_s=self.horizon_s, latency_frames=sensor.latency_frames)
-
+        check_cost(estimate_cost(horizon_s=self.horizon_s,
+                                 max_step_size_s=self.simulator_config.max_step_size,
+                                 frame_period_s=sensor.frame_period_s,
+                                 latency_frames=sensor.latency_frames,
+                                 points=len(self.target.points_O), joints=joints),
+                   self.limits)
 
 # The largest gain λ a scenario may set, 1/s: beyond it a run's time constant falls towards
 # the integrator's smallest steps.

@@ -108,17 +108,26 @@ def fixed_pose(transform: Transform, name: str) -> RigidTransform:
 
 
 def plain(config: Any) -> Any:
-    """A copy of a dataclass configuration with numpy scalars made Python numbers."""
+    """A dataclass configuration with numpy scalars made Python numbers: ``config`` itself
+    when it holds none, else a copy."""
     if dc.is_dataclass(config) and not isinstance(config, type):
-        return dc.replace(config, **{f.name: plain(getattr(config, f.name))
-                                     for f in dc.fields(config) if f.init})
+        changed = {}
+        for field in dc.fields(config):
+            value = getattr(config, field.name)
+            if field.init and (new := plain(value)) is not value:
+                changed[field.name] = new
+        return dc.replace(config, **changed) if changed else config
     if isinstance(config, np.bool_):
         return bool(config)
     if isinstance(config, np.integer):
         return int(config)
     if isinstance(config, np.floating):
         return float(config)
-    if isinstance(config, list | tuple | np.ndarray):
+    if isinstance(config, np.ndarray):
         return [plain(v) for v in config]
+    if isinstance(config, list | tuple):
+        values = [plain(v) for v in config]
+        unchanged = all(a is b for a, b in zip(values, config, strict=True))
+        return config if unchanged else values
     return config
 

@@ -34,10 +34,14 @@ class Limits:
 
 @dc.dataclass(frozen=True)
 class Cost:
-    """A run's estimated cost."""
+    """A run's estimated cost, and the settings that make it."""
 
     steps: float  # forced integrator steps
     memory_mib: float  # logs at those steps, plus the delay line
+    step_field: str  # the field whose period bounds the steps
+    step_s: float  # its value
+    horizon_s: float
+    latency_frames: int
 
 
 def estimate_cost(*, horizon_s: float, max_step_size_s: float, frame_period_s: float | None,
@@ -47,24 +51,27 @@ def estimate_cost(*, horizon_s: float, max_step_size_s: float, frame_period_s: f
     Each step logs the camera state (7), the image (2N), the twist (6), the time and, on an
     arm, q and q̇ (2J); the delay line holds ``latency_frames`` images and depths (3N).
     """
-    shortest = min(max_step_size_s, frame_period_s or math.inf)
-    steps = horizon_s / shortest
+    step_field, step_s = "simulator_config.max_step_size", max_step_size_s
+    if frame_period_s is not None and frame_period_s < max_step_size_s:
+        step_field, step_s = "sensor.frame_period_s", frame_period_s
+    steps = horizon_s / step_s
     per_step = BYTES_PER_VALUE * (1 + 7 + 2 * points + 6 + 2 * joints)
     delay_line = BYTES_PER_VALUE * 3 * points * latency_frames
-    return Cost(steps=steps, memory_mib=(steps * per_step + delay_line) / 2**20)
+    return Cost(steps=steps, memory_mib=(steps * per_step + delay_line) / 2**20,
+                step_field=step_field, step_s=step_s, horizon_s=horizon_s,
+                latency_frames=latency_frames)
 
 
-def check_cost(cost: Cost, limits: Limits, *, step_field: str, step_s: float,
-               horizon_s: float, latency_frames: int) -> None:
+def check_cost(cost: Cost, limits: Limits) -> None:
     """Raise ConfigError naming the field that makes ``cost`` exceed ``limits``."""
     if cost.steps > limits.max_steps:
         raise ConfigError(
-            f"{step_field} = {step_s:g} s over horizon_s = {horizon_s:g} s forces "
-            f"{cost.steps:.3g} integrator steps, more than limits.max_steps = "
-            f"{limits.max_steps}; lengthen {step_field}, shorten horizon_s, or raise "
+            f"{cost.step_field} = {cost.step_s:g} s over horizon_s = {cost.horizon_s:g} s "
+            f"forces {cost.steps:.3g} integrator steps, more than limits.max_steps = "
+            f"{limits.max_steps}; lengthen {cost.step_field}, shorten horizon_s, or raise "
             "limits.max_steps")
     if cost.memory_mib > limits.max_memory_mib:
-        cause = (f"sensor.latency_frames = {latency_frames}" if latency_frames
+        cause = (f"sensor.latency_frames = {cost.latency_frames}" if cost.latency_frames
                  else f"{cost.steps:.3g} logged steps")
         raise ConfigError(
             f"{cause} needs about {cost.memory_mib:.4g} MiB, more than "

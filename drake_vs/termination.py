@@ -98,8 +98,7 @@ class Termination:
         step, self._last_t = t - self._last_t, t
         found = self.check(state, t, q)
         if found is not None and found[0] == "diverged" and fault is not None:
-            found = ("diverged", f"{found[1]}; a stage of the step met: {fault.error} "
-                                 "(a step without error control cannot be retried smaller)")
+            found = ("diverged", found[1] + _met_by_a_stage(fault))
         if found is None and fault is not None and step <= BOUNDARY_STEP * max(1.0, abs(t)):
             # Each step past here is rejected and the accepted ones vanish: the trajectory has
             # reached degenerate geometry.
@@ -135,8 +134,7 @@ class Termination:
             self.reason = "diverged"
             self.message = f"the camera state became non-finite at t = {t:.4g} s"
             if fault is not None:
-                self.message += (f"; a stage of the step met: {fault.error} (a step without "
-                                 "error control cannot be retried smaller)")
+                self.message += _met_by_a_stage(fault)
         elif isinstance(error, DegenerateGeometryError):
             self.reason, self.message = error.reason, f"{error} at t = {t:.4g} s"
         elif fault is not None:  # the trajectory reached degenerate geometry
@@ -146,3 +144,8 @@ class Termination:
             first_line = str(error).strip().splitlines()[0]
             self.reason, self.message = "diverged", f"integrator failed: {first_line}"
 
+
+def _met_by_a_stage(fault) -> str:
+    """What a stage of a step that could not be retried (no error control) met."""
+    return (f"; a stage of the step met: {fault.error} (a step without error control cannot "
+            "be retried smaller)")
