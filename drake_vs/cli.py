@@ -1,4 +1,4 @@
-"""The ``drake-vs`` command line: a thin front end over the library (SPEC §8)."""
+"""The ``drake-vs`` command line: a thin front end over the library (docs/command-line.md)."""
 
 from __future__ import annotations
 
@@ -10,20 +10,12 @@ from pathlib import Path
 from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
 from drake_vs.files import check_output_path
 from drake_vs.methods import METHODS
+from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
 from drake_vs.presentation.render import RenderError, stale_method_diagrams, write_method_diagrams
 from drake_vs.presentation.reproduce import EXPERIMENTS, experiment, reproduce
 from drake_vs.simulate import RunResult, run
 from drake_vs.studies.benchmark import Study, load_study
 from drake_vs.tasks import TASKS
-
-# Representative amounts for the showcase: one run per task and law.
-SHOWCASE_AMOUNTS = {
-    "optical-axis-rotation": 170.0,
-    "optical-axis-translation": -1.0,
-    "y-axis-rotation": 30.0,
-    "feature-plane-rotation": 60.0,
-    "general-motion": 60.0,
-}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -33,7 +25,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"drake-vs: error: {message}\n")
 
 
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The ``drake-vs`` argument parser (its help texts are docs/command-line.md)."""
     parser = _Parser(prog="drake-vs", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -41,7 +34,7 @@ def _parser() -> argparse.ArgumentParser:
     run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}")
     run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
     run_parser.add_argument("--amount", required=True, type=float,
-                            help="the task's amount, degrees or metres (SPEC §6)")
+                            help="the task's amount, degrees or metres (docs/tasks.md)")
     run_parser.add_argument("--estimator", default=None,
                             help="pose estimator: auto (default: fiore for pbvs and "
                             "shortest-path, homography for hybrid), true, fiore, homography")
@@ -245,7 +238,7 @@ def _command_study(args: argparse.Namespace) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input, 130 for Ctrl-C)."""
     try:
-        args = _parser().parse_args(argv)
+        args = parser().parse_args(argv)
         command = {"run": _command_run, "diagrams": _command_diagrams,
                    "showcase": _command_showcase, "reproduce": _command_reproduce,
                    "experiment": _command_experiment, "study": _command_study,
