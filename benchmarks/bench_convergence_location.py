@@ -2,7 +2,8 @@
 
 Run:  python benchmarks/bench_convergence_location.py [--repeats 7]
 
-SPEC §5 asks for the first time the mean pixel error falls below 1 px to better than 1 ms.
+The metrics (docs/metrics.md) locate the first time the mean pixel error falls below 1 px to
+better than 1 ms.
 drake_vs bisects a dense output of the integrator's steps (the cubic Hermite interpolant of
 the logged step-end states and rates) inside the step where the crossing happened, after the
 run. The alternative is a Drake witness function, which makes the integrator isolate

@@ -1,4 +1,4 @@
-"""The one-call entry point of SPEC §8: ``run_task(method, task, amount, **overrides)``."""
+"""The one-call entry point: ``run_task(method, task, amount, **overrides)``."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from drake_vs.simulate import RunResult, run
 
 
 def run_task(method: str, task: str, amount: float, **overrides: Any) -> RunResult:
-    """Run one law on one task (SPEC §6) and return its metrics and trajectories.
+    """Run one law on one task (docs/tasks.md) and return its metrics and trajectories.
 
     Args:
         method: a law's name, e.g. ``"pbvs"`` or ``"shortest-path"``.

@@ -1,4 +1,4 @@
-"""Camera and target descriptions (SPEC §2), as typed configs with their pixel maths.
+"""Camera and target descriptions (docs/setup.md), as typed configs with their pixel maths.
 
 Both dataclasses load from YAML through ``pydrake.common.yaml.yaml_load_typed``.
 """
@@ -11,7 +11,8 @@ IMAGE_PLANES = ("task", "finite", "infinite")
 
 
 def _standard_target_points() -> list[list[float]]:
-    # SPEC §2: the corners of a 0.5 m square in z = 0, and two points out of the plane.
+    # The standard target (docs/setup.md): the corners of a 0.5 m square in z = 0, and two
+    # points out of that plane.
     return [
         [0.25, 0.25, 0.0],
         [-0.25, 0.25, 0.0],
@@ -24,7 +25,8 @@ def _standard_target_points() -> list[list[float]]:
 
 @dc.dataclass
 class PinholeCamera:
-    """Pinhole intrinsics of SPEC §2 (f = 8 mm with 10 µm pixels, 1024 × 1024 image)."""
+    """Pinhole intrinsics, by default the standard camera (docs/setup.md): f = 8 mm with 10 µm
+    pixels, 1024 × 1024 image."""
 
     # Focal length in pixels (f / pixel pitch).
     focal_px: float = 800.0
@@ -33,7 +35,7 @@ class PinholeCamera:
     # Image size (width, height) in pixels; the finite image is [0, width] × [0, height].
     image_size_px: list[float] = dc.field(default_factory=lambda: [1024.0, 1024.0])
     # Whether a feature leaving [0, w] × [0, h] ends a run: "finite", "infinite", or "task"
-    # for the task's own choice (SPEC §6). Either way the projection itself is unbounded.
+    # for the task's own choice (docs/tasks.md). Either way the projection itself is unbounded.
     image_plane: str = "task"
 
     def validate(self) -> None:
@@ -56,7 +58,7 @@ class PinholeCamera:
         return np.array([[self.focal_px, 0.0, c_u], [0.0, self.focal_px, c_v], [0.0, 0.0, 1.0]])
 
     def pixels(self, xy: np.ndarray) -> np.ndarray:
-        """u = f·x + c_u, v = f·y + c_v for normalised points (N×2) → (N×2) (SPEC §1)."""
+        """u = f·x + c_u, v = f·y + c_v of normalised points, N×2 → N×2 (docs/conventions.md)."""
         return xy * self.focal_px + np.asarray(self.principal_point_px)
 
     def normalised(self, uv: np.ndarray) -> np.ndarray:
@@ -73,10 +75,15 @@ class PinholeCamera:
 
 @dc.dataclass
 class Target:
-    """The observed points, in the object frame O, in metres (SPEC §2 standard target)."""
+    """The observed points, in the object frame O, in metres (the standard target of docs/setup.md
+    by default)."""
 
+    # The target's points p_OP in O, metres, one [x, y, z] each; by default the standard
+    # target (docs/setup.md): the corners of a 0.5 m square in z = 0, then two points out of
+    # that plane.
     points_O: list[list[float]] = dc.field(default_factory=_standard_target_points)
-    # Indices of coplanar points, for homography-based estimation (SPEC §2: the corners).
+    # Indices into points_O (from 0) of at least 4 coplanar points, for the homography
+    # estimator; by default the standard target's four corners.
     plane_point_indices: list[int] = dc.field(default_factory=lambda: [0, 1, 2, 3])
 
     def validate(self) -> None:

@@ -1,7 +1,7 @@
 """The typed configuration of one run: the ``Scenario`` dataclass and its YAML loader.
 
-Defaults are SPEC §2's standard set-up. Layering follows Drake's idiom: defaults, then a YAML
-file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_typed``.
+Defaults are the standard set-up (docs/setup.md). Layering follows Drake's idiom: defaults, then
+a YAML file, then YAML override text, each through ``pydrake.common.yaml.yaml_load_typed``.
 """
 
 import dataclasses as dc
@@ -28,7 +28,8 @@ from drake_vs.yaml_layers import layer_yaml, renamed_field_error
 
 
 def default_X_OD() -> Transform:
-    """SPEC §2 goal: fronto-parallel, 1.5 m from the target, optical axis through its origin."""
+    """The standard goal (docs/setup.md): fronto-parallel, 1.5 m from the target, its optical
+    axis through the target's origin."""
     return Transform(translation=[0.0, 0.0, -1.5])
 
 
@@ -96,12 +97,17 @@ class Calibration:
 
 @dc.dataclass
 class Scenario:
-    """Everything that defines one servoing run (SPEC §2, §5, §6)."""
+    """Everything that defines one servoing run (docs/setup.md, docs/tasks.md,
+    docs/metrics.md)."""
 
-    # Control law: a name in drake_vs.methods.METHODS.
+    # The control law, by name (docs/laws/index.md): pbvs, shortest-path, hybrid, deguchi,
+    # ibvs, 2.5d or partitioned.
     method: str = "shortest-path"
-    # Task (SPEC §6) and its amount, in the task's unit (degrees or metres).
+    # The task, by name (docs/tasks.md): optical-axis-rotation, optical-axis-translation,
+    # y-axis-rotation, feature-plane-rotation or general-motion.
     task: str = "general-motion"
+    # The task's amount, in its unit: metres for optical-axis-translation (positive: toward
+    # the target), degrees for the others; each task has its valid range (docs/tasks.md).
     amount: float = 40.0
     # λ, 1/s, for every axis of the law.
     gain: float = 1.0
@@ -116,24 +122,34 @@ class Scenario:
     goal_distance_scale: float = 1.0
     # IBVS's interaction matrix: at the "current" (true) depths, the "desired" ones, or "mean".
     ibvs_depth: str = "current"
+    # How the camera measures: frame period, latency and pixel noise (docs/camera-realism.md);
+    # by default continuous and ideal, as in the paper.
     sensor: Sensor = dc.field(default_factory=Sensor)
+    # Errors of the intrinsics that the estimators and laws assume (docs/camera-realism.md);
+    # none by default.
     calibration: Calibration = dc.field(default_factory=Calibration)
+    # The camera's true intrinsics and its image plane; by default the standard camera
+    # (docs/setup.md).
     camera: PinholeCamera = dc.field(default_factory=PinholeCamera)
+    # The observed points; by default the standard target (docs/setup.md).
     target: Target = dc.field(default_factory=Target)
-    # Goal pose of the camera in the target frame O; W = O (SPEC §2).
+    # The goal pose X_OD of the camera in the target frame O (W = O); by default
+    # fronto-parallel, 1.5 m from the target, its optical axis through the target's origin.
     X_OD: Transform = dc.field(default_factory=default_X_OD)
-    # The initial camera pose in the goal frame D; None for the task's (SPEC §6). When given,
-    # task and amount only label the run.
+    # The initial camera pose X_DC(0) in the goal frame D; None for the task's initial pose
+    # at its amount (docs/tasks.md). When given, task and amount only label the run (and
+    # the task still chooses the image plane when camera.image_plane is "task").
     X_DC_initial: Transform | None = None
     # Simulated horizon, s.
     horizon_s: float = 30.0
     # Convergence: mean pixel distance to the goal features below this, px.
     convergence_px: float = 1.0
-    # End the run when it converges (SPEC §2); False runs on to the horizon.
+    # End the run when it converges (convergence_px); False runs on to the horizon.
     stop_at_convergence: bool = True
     # "diverged" once the camera is farther from the target than this × the goal distance.
     divergence_factor: float = 100.0
-    # The integrator (Drake's SimulatorConfig; runge_kutta5 as SPEC §2).
+    # The integrator (Drake's SimulatorConfig); by default runge_kutta5, max step 0.1 s,
+    # accuracy 1e-4 (docs/setup.md).
     simulator_config: SimulatorConfig = dc.field(default_factory=default_simulator_config)
     # None: the camera is a free body driven by V_C (the paper). Otherwise the camera rides
     # on the flange of this arm: V_C is mapped to joint velocities.

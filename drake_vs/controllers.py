@@ -42,7 +42,7 @@ def goal_distance_estimate(scenario: Scenario) -> float:
 
 
 def goal_image_px(scenario: Scenario) -> np.ndarray:
-    """s*: the goal image in pixels as the true camera takes it (SPEC §3)."""
+    """s*: the goal image in pixels as the true camera takes it."""
     X_DO = scenario.goal_pose().inverse()
     return project(scenario.camera, points_in_camera(X_DO, scenario.target.p_OP)).ravel()
 

@@ -30,7 +30,7 @@ from drake_vs.kinematics import CameraKinematics
 from drake_vs.projection import CameraProjection
 from drake_vs.tasks import initial_pose
 
-# The target frame is the world frame in the standard set-up (SPEC §2).
+# The target frame is the world frame in the standard set-up (docs/setup.md).
 X_WO = RigidTransform()
 
 
@@ -116,7 +116,7 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
 
 
 def task_initial_pose(scenario: Scenario, X_WD: RigidTransform) -> RigidTransform:
-    """X_WC(0) of the free camera: the given initial pose, or the task's (SPEC §6)."""
+    """X_WC(0) of the free camera: the given initial pose, or the task's (docs/tasks.md)."""
     if scenario.X_DC_initial is not None:
         return X_WD @ scenario.X_DC_initial.GetDeterministicValue()
     return initial_pose(scenario.task, scenario.amount, X_WD=X_WD, X_WO=X_WO)

@@ -1,10 +1,11 @@
-"""Rigid-body and camera geometry on plain numpy arrays (SPEC §1).
+"""Rigid-body and camera geometry on plain numpy arrays (docs/conventions.md).
 
 No pydrake systems here: these functions are the mathematics that the systems in
 ``drake_vs`` wrap, and the tests check them directly.
 
-Conventions (SPEC §1): the camera frame has +z along the optical axis, +x right, +y down;
-a twist ``V_C = [v; ω]`` is the spatial velocity of the camera C in W, expressed in C.
+Conventions (docs/conventions.md): the camera frame has +z along the optical axis, +x right,
++y down; a twist ``V_C = [v; ω]`` is the spatial velocity of the camera C in W, expressed in
+C.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 class DegenerateGeometryError(ValueError):
     """A configuration where a law or a projection is undefined.
 
-    ``reason`` is one of the SPEC §5 termination reasons (``"point_behind_camera"`` or
+    ``reason`` is one of the termination reasons (docs/metrics.md) (``"point_behind_camera"`` or
     ``"singular"``), so that a simulation can end with it instead of a traceback.
     """
 
@@ -59,7 +60,7 @@ def _quaternion_tuple(R: np.ndarray) -> tuple[float, float, float, float]:
 
 
 def theta_u(R: np.ndarray) -> np.ndarray:
-    """The axis–angle vector θu of a rotation matrix, θ in [0, π] (SPEC §1).
+    """The axis–angle vector θu of a rotation matrix, θ in [0, π] (docs/conventions.md).
 
     Computed through the unit quaternion (w, n·sin(θ/2)), which stays well conditioned both
     near θ = 0 and near θ = π. At exactly θ = π the sign of u is arbitrary (both are valid).
@@ -99,7 +100,7 @@ def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
 
 
 def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
-    """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (SPEC §1: Ṙ_WC = R_WC [ω]×)."""
+    """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (Ṙ_WC = R_WC [ω]×)."""
     qw, qx, qy, qz = q.tolist()
     wx, wy, wz = w_C.tolist()
     return 0.5 * np.array(
@@ -113,7 +114,7 @@ def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
 
 
 def interaction_matrix(x: float, y: float, Z: float) -> np.ndarray:
-    """The 2×6 point interaction matrix L(x, y, Z) of SPEC §1 (paper eq. 4).
+    """The 2×6 point interaction matrix L(x, y, Z) (docs/conventions.md; paper eq. 4).
 
     d(x, y)/dt = L · V_C for a point fixed in W, with normalised image coordinates (x, y)
     and depth Z in the camera frame.
@@ -127,7 +128,7 @@ def interaction_matrix(x: float, y: float, Z: float) -> np.ndarray:
 
 
 def normalised_image_points(p_CP: np.ndarray) -> np.ndarray:
-    """Pinhole projection x = X/Z, y = Y/Z of points p_CP (N×3) → (N×2) (SPEC §1)."""
+    """Pinhole projection x = X/Z, y = Y/Z of points p_CP (N×3) → (N×2) (docs/conventions.md)."""
     return p_CP[:, :2] / p_CP[:, 2:3]
 
 
@@ -137,7 +138,7 @@ def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np
 
 
 def stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
-    """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …] (SPEC §1)."""
+    """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …]."""
     x, y = xy[:, 0], xy[:, 1]
     inverse_Z = 1.0 / Z
     L = np.zeros((len(xy), 2, 6))

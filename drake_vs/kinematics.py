@@ -34,10 +34,10 @@ def pose_from_state(state: np.ndarray) -> RigidTransform:
 
 
 def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
-    """d/dt [q_WC, p_WC] under the twist V_C = [v; ω] (SPEC §1).
+    """d/dt [q_WC, p_WC] under the twist V_C = [v; ω] (docs/conventions.md).
 
     ṗ_WC = R_WC v and q̇_WC = ½ q_WC ⊗ (0, ω), the quaternion form of Ṙ_WC = R_WC [ω]×.
-    The quaternion rate preserves |q| exactly, so the integrator only sees its own error.
+    The quaternion rate preserves ‖q‖ exactly, so the integrator only sees its own error.
     """
     q = state[:4]
     rate = np.empty(7)
@@ -55,15 +55,16 @@ def state_prerequisites(system: LeafSystem) -> set:
 
 
 class CameraKinematics(LeafSystem):
-    """Integrates the camera pose X_WC under a commanded twist (SPEC §1 kinematics).
+    """Integrates the camera pose X_WC under a commanded twist (docs/conventions.md).
 
     Ports:
-        input  ``V_C``: vector 6, [v (m/s); ω (rad/s)], the twist of C in W expressed in C.
-        output ``X_WC``: abstract RigidTransform, the camera pose in W. Computed from the state
-            alone (no direct feedthrough), so it may close a loop through a controller (see
-            ``state_prerequisites``).
-        output ``state``: vector 7, [q_WC (w, x, y, z); p_WC (m)], the raw continuous state,
-            for logging (the quaternion is not normalised).
+
+    - input ``V_C``: vector 6, [v (m/s); ω (rad/s)], the twist of C in W expressed in C.
+    - output ``X_WC``: abstract RigidTransform, the camera pose in W. Computed from the state
+      alone (no direct feedthrough), so it may close a loop through a controller (see
+      ``state_prerequisites``).
+    - output ``state``: vector 7, [q_WC (w, x, y, z); p_WC (m)], the raw continuous state,
+      for logging (the quaternion is not normalised).
 
     Degenerate geometry met while evaluating V_C gives non-finite derivatives (the step is
     rejected) and is kept in ``trial_stages`` (drake_vs.trial_stages).

@@ -1,5 +1,5 @@
-"""The control laws a run can use, by their command-line names (SPEC §8): what each is and
-which pose estimators serve it. How each law's system is made from a Scenario is
+"""The control laws a run can use, by their command-line names (docs/laws/index.md): what each
+is and which pose estimators serve it. How each law's system is made from a Scenario is
 ``drake_vs.controllers``."""
 
 import dataclasses as dc
@@ -28,16 +28,16 @@ def check_methods(names) -> None:
 
 
 METHODS: dict[str, MethodSpec] = {
-    "pbvs": MethodSpec("position-based visual servoing (SPEC §3 law 1)", ("fiore", "true")),
-    "shortest-path": MethodSpec("the paper's shortest-path law (SPEC §3 law 2)",
+    "pbvs": MethodSpec("position-based visual servoing (docs/laws/pbvs.md)", ("fiore", "true")),
+    "shortest-path": MethodSpec("the paper's shortest-path law (docs/laws/shortest-path.md)",
                                 ("fiore", "true")),
-    "hybrid": MethodSpec("the paper's hybrid homography law (SPEC §3 law 3)",
+    "hybrid": MethodSpec("the paper's hybrid homography law (docs/laws/hybrid.md)",
                          ("homography",)),
     "deguchi": MethodSpec("Deguchi (1998): shortest-path translation, image-Jacobian "
-                          "rotation (SPEC §3 law 4)", ("fiore", "true")),
-    "ibvs": MethodSpec("image-based visual servoing (SPEC §3 law 5)", ()),
-    "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (SPEC §3 law 6)",
+                          "rotation (docs/laws/deguchi.md)", ("fiore", "true")),
+    "ibvs": MethodSpec("image-based visual servoing (docs/laws/ibvs.md)", ()),
+    "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (docs/laws/two-and-half-d.md)",
                        ("homography",)),
-    "partitioned": MethodSpec("partitioned IBVS, Corke and Hutchinson 2001 (SPEC §3 law 7)",
-                              ()),
+    "partitioned": MethodSpec("partitioned IBVS, Corke and Hutchinson 2001 "
+                              "(docs/laws/partitioned.md)", ()),
 }

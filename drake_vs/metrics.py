@@ -1,4 +1,5 @@
-"""The benchmark metrics of Gans et al. (2003) (SPEC §5), as pure functions of logged arrays.
+"""The benchmark metrics of Gans et al. (2003) (docs/metrics.md), as pure functions of logged
+arrays.
 
 Arrays hold one row per logged sample: ``image_points`` is (n, 2N) pixels, ``p_WC`` (n, 3),
 ``R_WC`` (n, 3, 3). A NaN image point is a point behind the camera.
@@ -26,7 +27,7 @@ TERMINATIONS = (
 
 @dc.dataclass
 class Metrics:
-    """SPEC §5 metrics of one run (None where a metric is undefined)."""
+    """The metrics of one run (docs/metrics.md; None where a metric is undefined)."""
 
     time_to_convergence_s: float | None
     max_feature_excursion_px: float

@@ -23,7 +23,7 @@ def points_in_camera(X_CO: RigidTransform, p_OP: np.ndarray) -> np.ndarray:
 
 
 def project(camera: PinholeCamera, p_CP: np.ndarray) -> np.ndarray:
-    """Pixel coordinates (N×2) of points p_CP (N×3) in the camera frame (SPEC §1).
+    """Pixel coordinates (N×2) of points p_CP (N×3) in the camera frame (docs/conventions.md).
 
     Points at or behind the camera (Z <= 0) have no image; their rows are NaN, and callers
     treat them as the ``point_behind_camera`` termination.
@@ -69,17 +69,18 @@ class _FrameNoise:
 
 
 class CameraProjection(LeafSystem):
-    """Projects the target into a pinhole camera (SPEC §1–2), with optional pixel noise.
+    """Projects the target into a pinhole camera (docs/conventions.md), with optional pixel noise.
 
     Ports:
-        input  ``X_WC``: abstract RigidTransform, the camera pose in W.
-        output ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N]; NaN for a point
-            at or behind the camera; plus, with noise, the noise of the current frame.
-        output ``depths``: vector N, the points' true depths Z in C, metres.
+
+    - input ``X_WC``: abstract RigidTransform, the camera pose in W.
+    - output ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N]; NaN for a point
+      at or behind the camera; plus, with noise, the noise of the current frame.
+    - output ``depths``: vector N, the points' true depths Z in C, metres.
 
     The projection is unbounded: a feature outside the finite image keeps its (off-image)
     pixel coordinates. Whether leaving the image ends a run is ``camera.image_plane``, read by
-    the simulation (SPEC §2), so the integrator never sees features vanish mid-step.
+    the simulation (docs/setup.md), so the integrator never sees features vanish mid-step.
 
     Noise is a function of the frame index k = ⌊t / T⌋ and the seed: constant within a
     frame and the same on every run. The servo loop samples this output with a
@@ -89,7 +90,7 @@ class CameraProjection(LeafSystem):
     Args:
         camera: the (true) intrinsics.
         target: the points, in O.
-        X_WO: the target's pose in W (SPEC §2: the identity).
+        X_WO: the target's pose in W (the identity in the standard set-up).
         noise_std_px: standard deviation of Gaussian noise on each pixel coordinate.
         frame_period_s: T, needed when there is noise.
         noise_seed: the seed.

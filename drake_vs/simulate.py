@@ -34,7 +34,7 @@ from drake_vs.termination import Termination, ideal_image
 
 @dc.dataclass
 class RunResult:
-    """The outcome of one run: SPEC §5 metrics and the trajectories, one row per step."""
+    """One run's outcome: its metrics (docs/metrics.md) and trajectories, one row per step."""
 
     scenario: Scenario
     metrics: metrics.Metrics

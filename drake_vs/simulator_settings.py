@@ -1,4 +1,4 @@
-"""The integrator's settings of a run: Drake's SimulatorConfig, SPEC §2's default, checked."""
+"""The integrator's settings of a run: Drake's SimulatorConfig, its default, checked."""
 
 import math
 
@@ -23,5 +23,6 @@ def check_simulator_config(config: SimulatorConfig) -> None:
 
 
 def default_simulator_config() -> SimulatorConfig:
-    """SPEC §2: Dormand–Prince 5(4) (like Simulink's ode45), max step 0.1 s, accuracy 1e-4."""
+    """The standard integrator (docs/setup.md): Dormand–Prince 5(4) (like Simulink's ode45),
+    max step 0.1 s, accuracy 1e-4."""
     return SimulatorConfig(integration_scheme="runge_kutta5", max_step_size=0.1, accuracy=1e-4)

@@ -1,4 +1,4 @@
-"""The five benchmark tasks of Gans et al. (2003) as initial-pose generators (SPEC §6)."""
+"""The five benchmark tasks of Gans et al. (2003) as initial-pose generators (docs/tasks.md)."""
 
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ class TaskSpec:
         return f"{brackets[0]}{self.lower:g}, {self.upper:g}{brackets[1]} {self.unit}"
 
     def sweep(self) -> np.ndarray:
-        """The default amounts of SPEC §6."""
+        """The task's default sweep of amounts (docs/tasks.md)."""
         first, last, step = self.default_sweep
         return np.round(np.arange(first, last + step / 2, step), 10)
 
@@ -75,7 +75,7 @@ def check_task(task: str, amount: float) -> TaskSpec:
 
 def initial_pose(task: str, amount: float, *, X_WD: RigidTransform, X_WO: RigidTransform
                  ) -> RigidTransform:
-    """X_WC(0) for a task and amount (degrees or metres, SPEC §6).
+    """X_WC(0) for a task and amount (degrees or metres; docs/tasks.md).
 
     Args:
         task: a name in ``TASKS``.

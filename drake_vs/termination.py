@@ -29,8 +29,8 @@ BOUNDARY_STEP = 1e-9
 
 
 class Termination:
-    """The per-step monitor: checks SPEC §5's termination reasons at each step's end, on the
-    true camera state (never on a noisy or sampled measurement)."""
+    """The per-step monitor: checks the termination reasons (docs/metrics.md) at each step's
+    end, on the true camera state (never on a noisy or sampled measurement)."""
 
     def __init__(self, loop: ServoLoop, scenario: Scenario) -> None:
         self._state_port = loop.kinematics.GetOutputPort(loop.camera_state_port)

@@ -1,5 +1,5 @@
 # One run with the camera on the PUMA 560, in the arm study's scene: the standard set-up
-# (SPEC §2) scaled by 0.3 so that the camera's paths fit the arm's reach. The images are
+# (docs/setup.md) scaled by 0.3 so that the camera's paths fit the arm's reach. The images are
 # those of the standard set-up; translation amounts scale too (0.3 m here = 1 m there).
 #   drake-vs run --method ibvs --task general-motion --amount 60 \
 #       --config experiments/arm_scene.yaml

@@ -1,4 +1,4 @@
-"""Reproduce the paper's Fig. 2: optical-axis rotation, 0–180° (SPEC §6).
+"""Reproduce the paper's Fig. 2: optical-axis rotation, 0–180° (docs/tasks.md).
 
 Run:  python experiments/fig2_optical_axis_rotation.py
       [--out results] [--config STUDY.yaml] [--workers N]

@@ -118,7 +118,7 @@ def test_the_arm_scene_file_is_the_arm_studys_scaled_scene():
 
     path = Path(__file__).resolve().parents[1] / "experiments" / "arm_scene.yaml"
     scenario = load_scenario(filename=path)
-    # Independently: the standard target (SPEC §2) and goal distance times 0.3.
+    # Independently: the standard target (docs/setup.md) and goal distance times 0.3.
     standard = [[0.25, 0.25, 0.0], [-0.25, 0.25, 0.0], [-0.25, -0.25, 0.0],
                 [0.25, -0.25, 0.0], [0.125, 0.0, 0.05], [-0.125, 0.125, -0.05]]
     np.testing.assert_allclose(scenario.target.points_O, 0.3 * np.array(standard),

@@ -1,4 +1,5 @@
-"""The drake-vs command line (SPEC §8): output, and one-line errors with exit status 2."""
+"""The drake-vs command line (docs/command-line.md): output, and one-line errors with exit
+status 2."""
 
 import json
 import subprocess

@@ -1,5 +1,6 @@
-"""Closed-loop behaviour of PBVS and the shortest-path law (SPEC §3, §7), and agreement with
-an independent plain-numpy loop solved by scipy (tests/reference_loop.py)."""
+"""Closed-loop behaviour of PBVS and the shortest-path law (docs/laws/pbvs.md,
+docs/laws/shortest-path.md, docs/studies/benchmark.md), and agreement with an independent
+plain-numpy loop solved by scipy (tests/support/reference_loop.py)."""
 
 import numpy as np
 import pytest
@@ -41,7 +42,7 @@ def test_shortest_path_origin_image_runs_straight_to_the_centre(task, amount):
     start = xy[0]
     assert np.linalg.norm(start) > 0.3
     # Straight toward the principal point: the component off the line through the start and
-    # the origin stays 0, and (SPEC §3) its size decays as exp(−λ t).
+    # the origin stays 0, and (docs/laws/shortest-path.md) its size decays as exp(−λ t).
     direction = start / np.linalg.norm(start)
     off_line = xy @ np.array([-direction[1], direction[0]])
     assert np.max(np.abs(off_line)) < 1e-6

@@ -1,5 +1,5 @@
 """Closed-loop behaviours that the literature reports for the comparison laws, on
-the standard set-up of SPEC §2."""
+the standard set-up (docs/setup.md)."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Scenario configs: YAML layering, overrides and validation (SPEC §2, §8)."""
+"""Scenario configs: YAML layering, overrides and validation (docs/configuration.md)."""
 
 import pytest
 

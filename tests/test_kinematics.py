@@ -55,7 +55,7 @@ def test_output_does_not_feed_through_and_state_is_logged():
 
 
 def test_derivatives_on_fixed_input():
-    """ṗ_WC = R_WC v and the quaternion rate, checked at one fixed value (SPEC §1)."""
+    """ṗ_WC = R_WC v and the quaternion rate, checked at one fixed value (docs/conventions.md)."""
     X_WC = RigidTransform(RollPitchYaw(0.3, -0.2, 1.1), [0.5, -0.1, -1.0])
     kinematics = CameraKinematics(X_WC_initial=X_WC)
     context = kinematics.CreateDefaultContext()

@@ -1,4 +1,4 @@
-"""SPEC §5 metrics on hand-made arrays."""
+"""The metrics (docs/metrics.md) on hand-made arrays."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,5 @@
-"""The README's Python examples run and say what the README claims."""
+"""The README's Python examples run and say what the README claims (the docs' examples are
+tests/docs/test_docs_examples.py)."""
 
 import contextlib
 import io
@@ -16,7 +17,7 @@ def python_blocks() -> list[str]:
 
 def test_readme_examples_run():
     blocks = python_blocks()
-    assert len(blocks) == 3
+    assert len(blocks) == 2
     namespaces = []
     for block in blocks:
         namespaces.append({})
@@ -25,8 +26,3 @@ def test_readme_examples_run():
     assert namespaces[0]["result"].metrics.termination == "converged"
     # The own-diagram example ends at the goal, as its comment says.
     np.testing.assert_allclose(namespaces[1]["X_WC"].translation(), [0, 0, -1.5], atol=1e-3)
-    # The arm example returns to the goal configuration, and its camera to the goal pose.
-    arm = namespaces[2]
-    np.testing.assert_allclose(np.degrees(arm["q"]), [0, 10, -190, 75, 70, 90], atol=0.01)
-    X_WC = arm["arm"].X_WC(arm["q"])
-    np.testing.assert_allclose(X_WC.GetAsMatrix4(), arm["X_OD"].GetAsMatrix4(), atol=1e-4)

@@ -1,4 +1,4 @@
-"""The five task generators (SPEC §6), checked by the geometry each task promises."""
+"""The five task generators (docs/tasks.md), checked by the geometry each task promises."""
 
 import numpy as np
 import pytest

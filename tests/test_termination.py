@@ -1,4 +1,4 @@
-"""Each SPEC §5 termination reason, from a run built to end that way."""
+"""Each termination reason (docs/metrics.md), from a run built to end that way."""
 
 import numpy as np
 import pytest

@@ -28,8 +28,9 @@ class ArmConfig:
     # A URDF or SDFormat file of one fixed-base serial model; None: the bundled PUMA 560
     # (drake_vs/models/puma560.urdf).
     model_file: str | None = None
-    # The frame F of the model that carries the camera, and the camera's pose in it.
+    # The name of the model's frame F that carries the camera.
     flange_frame: str = "flange"
+    # The camera's pose X_FC in F; by default 5 cm out along F's z axis, looking along it.
     X_FC: Transform = dc.field(default_factory=default_X_FC)
     # The configuration at the goal pose.
     goal_joint_positions_deg: list[float] = dc.field(
@@ -40,16 +41,20 @@ class ArmConfig:
     # The initial configuration; None: inverse kinematics of the task's initial camera pose,
     # started from the goal configuration.
     initial_joint_positions_deg: list[float] | None = None
-    # Overrides of the model's limits: [lower, upper] per joint, and speed per joint (deg/s).
+    # Override of the model's position limits: [lower, upper] per joint; None: the model's.
     position_limits_deg: list[list[float]] | None = None
+    # Override of the model's velocity limits: the largest speed of each joint, either way,
+    # deg/s; None: the model's. DIK keeps to them; under DLS they are only reported.
     velocity_limits_deg_s: list[float] | None = None
     # "dls": damped least squares (adaptive damping, limits not enforced: crossing one ends
     # the run as joint_limit); "dik": Drake's DoDifferentialInverseKinematics with the
     # position and velocity limits as constraints.
     mapping: str = "dls"
-    # DLS: the largest damping μ_max, and the smallest singular value σ₀ below which damping
-    # starts (0 and 0: the exact inverse).
+    # DLS: the largest damping μ_max, reached as the Jacobian's smallest singular value σ_min
+    # falls to 0 (0: no damping, the exact inverse).
     dls_max_damping: float = 0.05
+    # DLS: the singular value σ₀ below which damping starts: μ = μ_max √(1 − (σ_min/σ₀)²)
+    # while σ_min < σ₀, else 0 (0: no damping, the exact inverse).
     dls_singular_value_threshold: float = 0.05
     # DIK: the time step Δt of its position-limit constraint q + q̇ Δt ∈ limits, s.
     dik_time_step_s: float = 0.01

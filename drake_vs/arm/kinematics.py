@@ -18,11 +18,12 @@ class ArmKinematics(LeafSystem):
     the camera pose by forward kinematics. A drop-in for CameraKinematics.
 
     Ports:
-        input  ``V_C``: vector 6, the commanded camera twist [v; ω] (SPEC §1).
-        output ``X_WC``: abstract RigidTransform, forward kinematics of q (state only).
-        output ``camera_state``: vector 7, [q_WC (w, x, y, z); p_WC] of that pose.
-        output ``joint_positions``: vector n, q (rad).
-        output ``joint_velocities``: vector n, q̇ (rad/s), the mapping of V_C at q.
+
+    - input ``V_C``: vector 6, the commanded camera twist [v; ω] (docs/conventions.md).
+    - output ``X_WC``: abstract RigidTransform, forward kinematics of q (state only).
+    - output ``camera_state``: vector 7, [q_WC (w, x, y, z); p_WC] of that pose.
+    - output ``joint_positions``: vector n, q (rad).
+    - output ``joint_velocities``: vector n, q̇ (rad/s), the mapping of V_C at q.
 
     Args:
         model: the arm's kinematic model (its internal context is this system's scratch).

@@ -2,8 +2,8 @@
 
 ``ArmModel`` wraps the plant and one context of it, and gives what the servo loop needs:
 forward kinematics of the camera frame C (rigidly mounted on the flange F at ``X_FC``), the
-camera Jacobian in the twist convention of SPEC §1 (V_C = [v; ω], expressed in C), and the
-joint limits.
+camera Jacobian in the twist convention of docs/conventions.md (V_C = [v; ω], expressed in
+C), and the joint limits.
 
 The plant's world frame is the arm's base frame B; where the base stands in the world W is
 ``ArmModel.X_WB``, composed onto every pose, so placing the arm needs no second model. (The
@@ -114,7 +114,7 @@ class ArmModel:
                 for index in range(1, self.plant.num_bodies())]
 
     def camera_jacobian(self, q: np.ndarray) -> np.ndarray:
-        """J_C (6 × n): V_C = J_C q̇, with V_C = [v; ω] of C in W expressed in C (SPEC §1)."""
+        """J_C (6 × n): V_C = J_C q̇, with V_C = [v; ω] of C in W expressed in C."""
         self.plant.SetPositions(self.context, q)
         J = self.plant.CalcJacobianSpatialVelocity(
             self.context, JacobianWrtVariable.kV, self.camera_frame, np.zeros(3),

@@ -1,6 +1,6 @@
-"""Deguchi's decoupled law (SPEC §3 law 4; Deguchi 1998): translation on the shortest path,
-rotation by the image Jacobian, v = λ p_CD, ω = L_ω⁺ (−λ (s − s*) − L_v v), with L stacked
-over all points at their true depths (as the paper evaluates it)."""
+"""Deguchi's decoupled law (docs/laws/deguchi.md; Deguchi 1998): translation on the shortest
+path, rotation by the image Jacobian, v = λ p_CD, ω = L_ω⁺ (−λ (s − s*) − L_v v), with L
+stacked over all points at their true depths (as the paper evaluates it)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from drake_vs.geometry import solve_least_squares, stacked_interaction_matrix
 
 def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
                      gain: float) -> np.ndarray:
-    """V_C of Deguchi's law (SPEC §3 law 4).
+    """V_C of Deguchi's law (docs/laws/deguchi.md).
 
     Args:
         xy, xy_star: current and desired normalised image points (N×2).
@@ -37,7 +37,8 @@ class DeguchiController(ImageBasedController):
     """Deguchi's law: ``image_points`` + ``depths`` + ``X_CO`` → ``V_C``.
 
     Ports: those of ImageBasedController, and
-        input ``X_CO``: abstract RigidTransform, the pose estimate that gives p_CD.
+
+    - input ``X_CO``: abstract RigidTransform, the pose estimate that gives p_CD.
 
     Args:
         X_OD: the goal pose (gives s* and, with X_CO, p_CD = X_CO X_OD).

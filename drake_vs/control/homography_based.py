@@ -30,13 +30,15 @@ class HomographyBasedController(LeafSystem):
     """A controller with input ``homography`` and output ``V_C``; subclasses give the law.
 
     Ports:
-        input  ``homography``: abstract HomographyEstimate, from a HomographyEstimator.
-        output ``V_C``: vector 6, the camera twist [v (m/s); ω (rad/s)] in C.
+
+    - input ``homography``: abstract HomographyEstimate, from a HomographyEstimator.
+    - output ``V_C``: vector 6, the camera twist [v (m/s); ω (rad/s)] in C.
 
     Args:
         X_OD: the goal pose; with ``target`` it gives the default d̂* (the true d*).
         gain: λ in 1/s.
-        target: the target, whose coplanar points define the plane (default: SPEC §2's).
+        target: the target, whose coplanar points define the plane (default: the standard
+            target).
         goal_distance_estimate_m: d̂*, metres; None for the true d*.
     """
 

@@ -1,4 +1,4 @@
-"""The paper's hybrid law (SPEC §3 law 3; Sec. V, eq. 12–15): no 3-D model, a homography.
+"""The paper's hybrid law (its Sec. V, eq. 12–15; docs/laws/hybrid.md): no 3-D model, a homography.
 
 From the decomposition H = R_CD + (p_CD/d*) n_Dᵀ the law steers the camera centre straight to
 the goal, v = λ d̂* (p_CD/d*) (eq. 13, so an error in d̂* only scales the speed), turns about
@@ -28,7 +28,7 @@ def hybrid_velocity(
     goal_distance_estimate_m: float,
     control_ray_D: np.ndarray = PRINCIPAL_RAY,
 ) -> np.ndarray:
-    """V_C of the hybrid law (paper eq. 13–15, SPEC §3 law 3).
+    """V_C of the hybrid law (paper eq. 13–15; docs/laws/hybrid.md).
 
     Args:
         H: the Euclidean homography, m_C ∝ H m_D.
@@ -61,7 +61,7 @@ def hybrid_velocity(
 
 
 class HybridController(HomographyBasedController):
-    """The hybrid law: ``homography`` → ``V_C`` (SPEC §3 law 3; ports and arguments as
+    """The hybrid law: ``homography`` → ``V_C`` (docs/laws/hybrid.md; ports and arguments as
     HomographyBasedController)."""
 
     def velocity(self, estimate: HomographyEstimate) -> np.ndarray:

@@ -1,5 +1,5 @@
-"""Image-based visual servoing (SPEC §3 law 5; Hutchinson, Hager and Corke 1996; Chaumette
-1998): V_C = −λ L̂⁺ (s − s*), s the normalised image points."""
+"""Image-based visual servoing (docs/laws/ibvs.md; Hutchinson, Hager and Corke 1996;
+Chaumette 1998): V_C = −λ L̂⁺ (s − s*), s the normalised image points."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ def ibvs_interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,
 
 def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np.ndarray,
                   gain: float, depth_mode: str = "current") -> np.ndarray:
-    """V_C = −λ L̂⁺ (s − s*) (SPEC §3 law 5).
+    """V_C = −λ L̂⁺ (s − s*) (docs/laws/ibvs.md).
 
     Args:
         xy, xy_star: current and desired normalised image points (N×2).

@@ -23,10 +23,11 @@ class ImageBasedController(LeafSystem):
     """A controller with inputs ``image_points`` and ``depths`` and output ``V_C``.
 
     Ports:
-        input  ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N].
-        input  ``depths``: vector N, the points' depths in C, metres (the true depths, as
-            Gans et al. 2003 and the paper use for the image Jacobian).
-        output ``V_C``: vector 6, the commanded twist [v (m/s); ω (rad/s)] in C.
+
+    - input ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N].
+    - input ``depths``: vector N, the points' depths in C, metres (the true depths, as
+      Gans et al. 2003 and the paper use for the image Jacobian).
+    - output ``V_C``: vector 6, the commanded twist [v (m/s); ω (rad/s)] in C.
 
     Subclasses give the law in ``velocity(context, xy, Z)``, with xy the normalised image
     points (N×2) and Z the depths (N,); ``self.xy_star`` and ``self.Z_star`` hold the goal view.

@@ -1,4 +1,4 @@
-"""Partitioned IBVS of Corke and Hutchinson (2001) (SPEC §3 law 7).
+"""Partitioned IBVS of Corke and Hutchinson (2001) (docs/laws/partitioned.md).
 
 The optical-axis rotation and translation are taken out of the image Jacobian and driven by
 two image features: ω_z by the angle θ of the longest segment between two feature points

@@ -1,4 +1,4 @@
-"""Position-based visual servoing (SPEC §3 law 1, paper eq. 2)."""
+"""Position-based visual servoing (docs/laws/pbvs.md; paper eq. 2)."""
 
 from __future__ import annotations
 

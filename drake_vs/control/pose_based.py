@@ -22,8 +22,9 @@ class PoseBasedController(LeafSystem):
     """A controller with input ``X_CO`` and output ``V_C``; subclasses give the law.
 
     Ports:
-        input  ``X_CO``: abstract RigidTransform, the (estimated) pose of the target in C.
-        output ``V_C``: vector 6, the commanded camera twist [v (m/s); ω (rad/s)] in C.
+
+    - input ``X_CO``: abstract RigidTransform, the (estimated) pose of the target in C.
+    - output ``V_C``: vector 6, the commanded camera twist [v (m/s); ω (rad/s)] in C.
 
     Args:
         X_OD: the goal pose of the camera in the target frame.

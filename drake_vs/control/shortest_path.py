@@ -1,10 +1,10 @@
-"""The shortest-path position-based law (SPEC §3 law 2; the paper's Sec. IV).
+"""The shortest-path position-based law (the paper's Sec. IV; docs/laws/shortest-path.md).
 
 Task e = (p_CD, x_o, y_o, θu_z): the camera centre goes straight to the goal (v = λ p_CD),
 the optical-axis rotation is PBVS's (ω_z = λ θu_z), and ω_x, ω_y make the image of the
 object origin obey d(x_o, y_o)/dt = −λ (x_o, y_o), a straight line to the principal point.
-The paper's printed closed form (eq. 7–8) has sign errors; this follows SPEC §3, derived from
-the interaction matrix L of SPEC §1.
+The paper's printed closed form (eq. 7–8) has sign errors; this follows the form derived from
+the interaction matrix L (docs/laws/shortest-path.md, docs/conventions.md).
 """
 
 from __future__ import annotations
@@ -15,14 +15,14 @@ from pydrake.math import RigidTransform
 from drake_vs.control.pose_based import PoseBasedController
 from drake_vs.geometry import DegenerateGeometryError, theta_u
 
-# |Z| below this many metres puts the object origin in the camera's image plane (SPEC §3).
+# |Z| below this many metres puts the object origin in the camera's image plane.
 MIN_ORIGIN_DEPTH_M = 1e-9
 
 
 def rotation_for_image_point(
     x: float, y: float, Z: float, v: np.ndarray, w_z: float, gain: float
 ) -> tuple[float, float]:
-    """(ω_x, ω_y) = L_ωxy⁻¹ (−λ (x, y) − L_v v − L_ωz ω_z) (SPEC §3 law 2, paper eq. 15).
+    """(ω_x, ω_y) = L_ωxy⁻¹ (−λ (x, y) − L_v v − L_ωz ω_z) (paper eq. 15).
 
     The point (x, y) at depth Z then moves as d(x, y)/dt = −λ (x, y). det L_ωxy = 1 + x² + y²,
     so the 2×2 inverse is written out; only Z = 0 is degenerate.
@@ -42,7 +42,7 @@ def rotation_for_image_point(
 def shortest_path_velocity(
     R_CD: np.ndarray, p_CD: np.ndarray, p_CO: np.ndarray, gain: float
 ) -> np.ndarray:
-    """V_C of the shortest-path law (SPEC §3 law 2).
+    """V_C of the shortest-path law (docs/laws/shortest-path.md).
 
     Args:
         R_CD: rotation of the goal frame D in C (3×3).
@@ -74,7 +74,7 @@ class ShortestPathController(PoseBasedController):
 
     Args:
         X_OD: the goal pose of the camera in the target frame (its optical axis should pass
-            through the object origin, as in SPEC §2, for the law to reach it exactly).
+            through the object origin, as in the standard set-up, for the law to reach it exactly).
         gain: λ in 1/s.
     """
 

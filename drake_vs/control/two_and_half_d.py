@@ -1,4 +1,4 @@
-"""2-1/2-D visual servoing (SPEC §3 law 6; Malis, Chaumette and Boudet 1999).
+"""2-1/2-D visual servoing (docs/laws/two-and-half-d.md; Malis, Chaumette and Boudet 1999).
 
 Task e = (x − x*, y − y*, log ρ, θu) for a reference point with normalised image (x, y) and
 depth ratio ρ = Z/Z*, and θu of R_CD. Its interaction matrix is upper block-triangular,
@@ -74,7 +74,7 @@ class TwoAndHalfDController(HomographyBasedController):
 
     Args:
         reference_ray_D: the reference point's goal-view ray (x*, y*, 1); default the plane
-            point seen at the principal point (the object origin in SPEC §2's set-up).
+            point seen at the principal point (the object origin in the standard set-up).
     """
 
     def __init__(self, *, X_OD: RigidTransform, gain: float = 1.0,

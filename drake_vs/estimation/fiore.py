@@ -1,4 +1,4 @@
-"""Fiore's (2001) linear exterior orientation (SPEC §4), as the paper uses.
+"""Fiore's (2001) linear exterior orientation (docs/estimators.md), as the paper uses.
 
 Model points p_OP (N×3) and their normalised image rays m_i are related by ζᵢ mᵢ = R_CO p_OPᵢ +
 p_CO with unknown depths ζᵢ. Writing M = [p_OP; 1] (4×N, rank r = 4 for a non-planar target,
@@ -92,7 +92,7 @@ class FioreModel:
         return _align(self.p_OP, self._P0, Q)
 
     def pose(self, rays_C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """R_CO (3×3) and p_CO (3,) from the points' image rays (N×3), SPEC §4.
+        """R_CO (3×3) and p_CO (3,) from the points' image rays (N×3).
 
         Raises:
             DegenerateGeometryError: when the depths are not determined (reason
@@ -130,7 +130,7 @@ def image_rays(uv: np.ndarray, camera: PinholeCamera) -> np.ndarray:
 
 def fiore_pose(p_OP: np.ndarray, rays_C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """R_CO (3×3) and p_CO (3,) from model points p_OP (N×3) and their image rays in C (N×3,
-    any non-zero length), by Fiore's method (SPEC §4). See ``FioreModel.pose``."""
+    any non-zero length), by Fiore's method (docs/estimators.md). See ``FioreModel.pose``."""
     return FioreModel(p_OP).pose(rays_C)
 
 
@@ -147,11 +147,12 @@ def check_image_points(image_points: np.ndarray, count: int) -> np.ndarray:
 
 
 class FiorePoseEstimator(LeafSystem):
-    """Estimates X_CO from the image of a known target by Fiore's method (SPEC §4).
+    """Estimates X_CO from the image of a known target by Fiore's method (docs/estimators.md).
 
     Ports:
-        input  ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N].
-        output ``X_CO``: abstract RigidTransform, the estimated pose of the target in C.
+
+    - input ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N].
+    - output ``X_CO``: abstract RigidTransform, the estimated pose of the target in C.
 
     Args:
         camera: the intrinsics used to normalise the pixels.

@@ -1,5 +1,5 @@
-"""Plane homography between the desired and the current view, and its decomposition (SPEC §3
-law 3, the paper's Sec. V, eq. 10–11).
+"""Plane homography between the desired and the current view, and its decomposition (the
+paper's Sec. V, eq. 10–11; docs/estimators.md).
 
 For points on a plane with unit normal n_D and distance d* from the goal camera D,
 p_C = H p_D with the Euclidean homography H = R_CD + (p_CD / d*) n_Dᵀ. It is estimated from
@@ -119,7 +119,7 @@ class PlaneHomography:
     """Euclidean homographies from the desired image of a plane to current images.
 
     H = K⁻¹ H_i K with m_C ∝ H m_D, scaled to unit middle singular value, its sign making
-    H m_D point along m_C (positive depths) (SPEC §3 law 3, paper eq. 10).
+    H m_D point along m_C (positive depths) (paper eq. 10).
 
     Args:
         uv_D: the plane points in the desired image, pixels (N×2).
@@ -149,7 +149,7 @@ class PlaneHomography:
 def euclidean_homography(
     uv_C: np.ndarray, uv_D: np.ndarray, camera: PinholeCamera
 ) -> np.ndarray:
-    """H = K⁻¹ H_i K with m_C ∝ H m_D, scaled to unit middle singular value (SPEC §3 law 3).
+    """H = K⁻¹ H_i K with m_C ∝ H m_D, scaled to unit middle singular value (docs/estimators.md).
 
     The sign makes H m_D point along m_C (positive depths), for the points given.
     """

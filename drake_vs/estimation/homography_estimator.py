@@ -22,9 +22,10 @@ class HomographyEstimator(LeafSystem):
     """Estimates and decomposes the homography from the desired to the current view.
 
     Ports:
-        input  ``image_points``: vector 2N, pixels, all the target's points; the coplanar
-            ones are taken by ``plane_point_indices``.
-        output ``homography``: abstract HomographyEstimate (H, R_CD, p_CD/d*, n_D).
+
+    - input ``image_points``: vector 2N, pixels, all the target's points; the coplanar
+      ones are taken by ``plane_point_indices``.
+    - output ``homography``: abstract HomographyEstimate (H, R_CD, p_CD/d*, n_D).
 
     The candidate is chosen by its normal: the one closest to the normal chosen at the end
     of the previous integrator step (time consistency), starting from ``prior_normal_D``.
@@ -33,8 +34,8 @@ class HomographyEstimator(LeafSystem):
         camera: the intrinsics K.
         desired_image_points: the goal image, pixels (2N,) for all the target's points.
         plane_point_indices: which points are coplanar (at least 4).
-        prior_normal_D: an estimate of the plane normal in the goal view (SPEC §2: the
-            fronto-parallel (0, 0, 1)).
+        prior_normal_D: an estimate of the plane normal in the goal view (the
+            standard set-up's fronto-parallel (0, 0, 1)).
     """
 
     def __init__(

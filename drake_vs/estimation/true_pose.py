@@ -1,4 +1,4 @@
-"""The oracle pose estimator (SPEC §4, "True pose")."""
+"""The oracle pose estimator (docs/estimators.md, "True pose")."""
 
 from __future__ import annotations
 
@@ -11,11 +11,12 @@ class TruePoseEstimator(LeafSystem):
     """Outputs the exact X_CO = X_WC⁻¹ · X_WO from the camera pose.
 
     Ports:
-        input  ``X_WC``: abstract RigidTransform, the camera pose in W.
-        output ``X_CO``: abstract RigidTransform, the target's pose in C.
+
+    - input ``X_WC``: abstract RigidTransform, the camera pose in W.
+    - output ``X_CO``: abstract RigidTransform, the target's pose in C.
 
     Args:
-        X_WO: the target's pose in W (SPEC §2: the identity).
+        X_WO: the target's pose in W (the identity in the standard set-up).
     """
 
     def __init__(self, *, X_WO: RigidTransform | None = None) -> None:

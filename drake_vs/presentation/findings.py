@@ -1,4 +1,5 @@
-"""The paper's findings (Kyrki et al. 2004, Figs. 2–7; SPEC §7) checked against a study's table.
+"""The paper's findings (Kyrki et al. 2004, its Figs. 2–7; docs/studies/benchmark.md) checked
+against a study's table.
 
 Every verdict here is computed from the table's rows (one per run: task, method, amount and
 the metrics of Gans et al. 2003); the explanations of a disagreement are written beside the
@@ -15,7 +16,7 @@ from drake_vs.presentation.figures import series
 from drake_vs.presentation.style import law_name
 
 PAPER = ("pbvs", "shortest-path", "deguchi")
-# SPEC §2's image: 1024 px wide, its principal point at (512, 512).
+# The standard image (docs/setup.md): 1024 px wide, its principal point at (512, 512).
 IMAGE_CENTRE_PX = 512.0
 
 
@@ -263,8 +264,9 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
 
 
 def findings(rows: list[dict], trajectories: dict | None = None) -> list[Finding]:
-    """Every SPEC §7 finding whose task the table sweeps for all three of the paper's laws;
-    Fig. 7's only with ``trajectories`` (method → its logged ``image_points``, n × 2N px)."""
+    """Every one of the paper's findings (docs/studies/benchmark.md) whose task the table
+    sweeps for all three of the paper's laws; Fig. 7's only with ``trajectories`` (method →
+    its logged ``image_points``, n × 2N px)."""
     checks = {"optical-axis-rotation": optical_axis_rotation,
               "optical-axis-translation": optical_axis_translation,
               "y-axis-rotation": y_axis_rotation,

@@ -27,7 +27,8 @@ def report_markdown(study: Study, rows: list[dict], found: list[Finding], *,
         "## Set-up",
         "",
         "Kyrki, Kragic and Christensen (IROS 2004), on the tasks and metrics of Gans, "
-        "Hutchinson and Corke (2003); SPEC §2's standard set-up unless overridden. Laws: "
+        "Hutchinson and Corke (2003); the standard set-up (docs/setup.md) unless "
+        "overridden. Laws: "
         + ", ".join(law_name(m) for m in study.methods) + f". {len(rows)} runs in the "
         f"table; {ran} simulated by this call (the rest came from the cache) in "
         f"{wall_time_s:.1f} s.",

@@ -67,13 +67,15 @@ def scaled_amount(task: str, amount: float, scale: float) -> float:
 class ArmStudy:
     """Every law of the benchmark study on the arm: its task sweeps and random poses."""
 
-    # The standard scene scaled by this (module docstring).
+    # The scene (target, goal distance and translation amounts) scaled by this, from 0.001
+    # to 100, so that the camera's paths fit the arm's reach; the images do not change.
     scene_scale: float = 0.3
+    # The arm that carries the camera; by default the bundled PUMA 560, mapped by DLS.
     arm: ArmConfig = dc.field(default_factory=ArmConfig)
-    # Random starting poses: drake_vs.studies.sampling's default distribution (its
-    # translation box scaled with the scene), this many, from this seed; on the finite
-    # image plane.
+    # How many random starting poses, from the domain study's default distribution (its
+    # translation box scaled with the scene), on the finite image plane.
     random_poses: int = 300
+    # The seed of the random poses: the same seed gives the same poses.
     seed: int = 2004
 
     # The most runs the arm study may make (its laws × the sweeps' amounts and the random

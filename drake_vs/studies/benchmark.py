@@ -52,15 +52,19 @@ class Study:
     methods: list[str] = dc.field(default_factory=lambda: list(METHODS))
     # The laws of the paper's panels (a subset of methods).
     paper_methods: list[str] = dc.field(default_factory=lambda: list(PAPER_METHODS))
+    # The tasks to sweep, each with its amounts; by default every task at its default sweep
+    # (docs/tasks.md).
     tasks: list[TaskSweep] = dc.field(default_factory=default_sweeps)
     # The set-up shared by every run; its method, task and amount are set per run.
     scenario: Scenario = dc.field(default_factory=Scenario)
-    # The run whose image trajectories are drawn for each paper law (the paper's Fig. 7).
+    # The task of the run whose image trajectories are drawn for each of the paper's laws
+    # (the paper's Fig. 7).
     trajectory_task: str = "general-motion"
+    # That run's amount, in its task's unit (degrees or metres).
     trajectory_amount: float = 60.0
     # Worker processes; 0 for one per core.
     workers: int = 0
-    # Every law on an eye-in-hand PUMA 560 (drake_vs.studies.arm); None to leave it out.
+    # Every law on an eye-in-hand PUMA 560 (docs/studies/arm.md); None to leave it out.
     arm: ArmStudy | None = dc.field(default_factory=ArmStudy)
 
     # The most runs the study may make (its laws × its tasks' amounts, and the arm study's

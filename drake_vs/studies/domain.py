@@ -33,15 +33,19 @@ def _finite_image_scenario() -> Scenario:
 class DomainStudy:
     """Every law from ``sampling.poses`` random starting poses."""
 
+    # The laws to run, by name (docs/laws/index.md); by default every law.
     methods: list[str] = dc.field(default_factory=lambda: list(METHODS))
     # The set-up shared by every run (the finite image plane by default).
     scenario: Scenario = dc.field(default_factory=_finite_image_scenario)
+    # How many random starting poses, and their distribution (docs/studies/domain.md).
     sampling: PoseSampling = dc.field(default_factory=PoseSampling)
     # Run the pose-based laws on the true pose (Fiore's (2001) estimate is exact on
     # noise-free data and three times as costly); False keeps the scenario's estimator.
     oracle_pose: bool = True
-    # Bins of the success maps: rotation angle (deg) and distance to the target (m).
+    # Bins of the success maps along a start's rotation angle from the goal, over 0–180°.
     map_rotation_bins: int = 6
+    # Bins of the success maps along a start's distance to the target, m, from the nearest
+    # start's to the farthest's.
     map_distance_bins: int = 6
 
     # The most runs the study may make (sampling.poses × its laws): they are built in memory

@@ -29,7 +29,12 @@ from drake_vs.studies.tables import run_row
 class Condition:
     """A named camera condition: YAML text of Scenario fields (empty: the ideal camera)."""
 
+    # The condition's name: it labels the condition's rows (printable, not empty, and
+    # unique among the study's conditions).
     label: str = "ideal"
+    # YAML text of Scenario fields layered on the study's scenario, e.g. "calibration:
+    # {focal_scale: 1.05}"; empty: the scenario as it is. It may not set method, task,
+    # amount or X_DC_initial (each run sets those).
     overrides: str = ""
 
     def validate(self, prefix: str = "") -> None:
@@ -73,9 +78,15 @@ def _default_starts() -> list[TaskSweep]:
 class RobustnessStudy:
     """Every law × every start × every condition."""
 
+    # The laws to run, by name (docs/laws/index.md); by default every law.
     methods: list[str] = dc.field(default_factory=lambda: list(METHODS))
+    # The set-up shared by every run; each condition is layered on it, and each run sets
+    # its own method, task and amount.
     scenario: Scenario = dc.field(default_factory=Scenario)
+    # The starting poses, as tasks and their amounts; by default two amounts of each task.
     starts: list[TaskSweep] = dc.field(default_factory=_default_starts)
+    # The camera conditions; by default the ideal camera, pixel noise, frame rates, latency,
+    # calibration errors and a wrong estimate d̂* (docs/studies/robustness.md).
     conditions: list[Condition] = dc.field(default_factory=_default_conditions)
 
     # The most runs the study may make (conditions × starts' amounts × laws): they are

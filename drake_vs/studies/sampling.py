@@ -33,11 +33,21 @@ from drake_vs.studies.sweeps import check_count, check_seed
 class PoseSampling:
     """The distribution of starting poses (see the module docstring)."""
 
+    # How many starting poses to draw.
     poses: int = 1500
+    # The seed: pose i comes from its own generator seeded by (seed, i), so it is the same
+    # whatever the number of poses or of workers.
     seed: int = 2004
+    # The camera, aimed at the object origin, is turned about its optical axis by a roll
+    # uniform in [−max_roll_deg, max_roll_deg], degrees (at most 180).
     max_roll_deg: float = 180.0
+    # Then tilted, about an axis uniform in the image plane, by an angle uniform in
+    # [0, max_tilt_deg], degrees (at most 180).
     max_tilt_deg: float = 20.0
+    # The lower corner [x, y, z] of the box, in the goal frame D (x right, y down, z toward
+    # the target), in which the camera centre is uniform, m.
     translation_min_m: list[float] = dc.field(default_factory=lambda: [-1.0, -1.0, -1.5])
+    # The upper corner [x, y, z] of that box, m.
     translation_max_m: list[float] = dc.field(default_factory=lambda: [1.0, 1.0, 0.9])
     # Draws per pose before the region counts as empty (the target never in view).
     max_tries: int = 500

@@ -16,8 +16,12 @@ from drake_vs.studies.sweeps import yaml_texts
 class StudyFile:
     """A convergence-domain study and/or a robustness study, and their Dask set-up."""
 
+    # A convergence-domain study (docs/studies/domain.md); None to leave it out (give it,
+    # robustness, or both).
     domain: DomainStudy | None = None
+    # A robustness study (docs/studies/robustness.md); None to leave it out.
     robustness: RobustnessStudy | None = None
+    # Where and how the studies run: a local Dask cluster by default, or a scheduler's.
     dask: DaskConfig = dc.field(default_factory=DaskConfig)
 
     def validate(self) -> None:

@@ -22,6 +22,7 @@ MAX_RUNS = 1_000_000
 class TaskSweep:
     """One task and its amounts."""
 
+    # The task, by name (docs/tasks.md).
     task: str = "optical-axis-rotation"
     # The amounts, in the task's unit; None for the task's default sweep.
     amounts: list[float] | None = None

@@ -1,4 +1,4 @@
-"""The hybrid law (SPEC §3 law 3): the shortest-path law with exact data and d̂* = d*."""
+"""The hybrid law (docs/laws/hybrid.md): the shortest-path law with exact data and d̂* = d*."""
 
 import numpy as np
 import pytest

@@ -1,5 +1,6 @@
-"""Deguchi, IBVS, 2.5-D and partitioned laws (SPEC §3 laws 4–7) at random poses, against
-independent evaluations built from finite-difference image motion."""
+"""Deguchi, IBVS, 2.5-D and partitioned laws (docs/laws/deguchi.md, docs/laws/ibvs.md,
+docs/laws/two-and-half-d.md, docs/laws/partitioned.md) at random poses, against independent
+evaluations built from finite-difference image motion."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""PBVS (SPEC §3 law 1) at random poses, against an independent evaluation."""
+"""PBVS (docs/laws/pbvs.md) at random poses, against an independent evaluation."""
 
 import numpy as np
 from pydrake.common.value import AbstractValue

@@ -1,4 +1,5 @@
-"""The shortest-path law (SPEC §3 law 2) at random poses, against independent evaluations.
+"""The shortest-path law (docs/laws/shortest-path.md) at random poses, against independent
+evaluations.
 
 The interaction matrix used here is measured by finite differences of the projection, not
 taken from drake_vs, and the task Jacobian J is assembled from it in the test.
@@ -69,7 +70,7 @@ def test_law_is_minus_gain_J_inverse_e(rng):
 
 
 def test_jacobian_determinant_is_never_zero(rng):
-    """det J = 1 + x² + y² (SPEC §3 law 2), measured."""
+    """det J = 1 + x² + y² (docs/laws/shortest-path.md), measured."""
     for _ in range(20):
         X_CO = random_camera_pose(rng).inverse()
         x, y = image_of(X_CO.translation())

@@ -1,4 +1,4 @@
-"""Fiore's linear exterior orientation (SPEC §4) against the true pose."""
+"""Fiore's linear exterior orientation (docs/estimators.md) against the true pose."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Homography estimation and decomposition (SPEC §3 law 3) against the true geometry."""
+"""Homography estimation and decomposition (docs/estimators.md) against the true geometry."""
 
 import numpy as np
 import pytest

@@ -2,6 +2,8 @@
 
 import re
 
+from support.report_rows import row
+
 from drake_vs.presentation.findings import findings
 from drake_vs.presentation.report import report_markdown
 from drake_vs.presentation.study_reports import domain_report, robustness_report
@@ -14,16 +16,6 @@ from drake_vs.tasks import TASKS
 PAPER = ["pbvs", "shortest-path", "deguchi"]
 # nan and inf in any case, and Python's None.
 NOT_A_NUMBER = re.compile(r"(?i:\bnan\b|\binf\b)|\bNone\b")
-
-
-def row(method: str, converged: bool, **fields) -> dict:
-    """A run of the table: converged (in 2 s + 1 s per 10 of its amount), or at the horizon."""
-    time_s = 2.0 + fields.get("amount", 0.0) / 10
-    return {"method": method, "termination": "converged" if converged else "horizon",
-            "time_to_convergence_s": time_s if converged else None, "features_left_image": False,
-            "max_feature_excursion_px": 300.0, "initial_feature_excursion_px": 300.0,
-            "max_camera_excursion_m": 0.0, "max_camera_rotation_deg": fields.get("amount", 0.0),
-            "path_length_ratio": 1.1 if converged else None, **fields}
 
 
 def words(text: str) -> list[str]:

@@ -4,17 +4,18 @@ Used by tests and benchmarks to cross-check the Drake implementation in ``drake_
 It shares no code with that package on purpose: it uses only numpy and scipy, a rotation
 matrix state (not a quaternion) and ``scipy.integrate.solve_ivp`` (RK45, Dormand-Prince).
 
-What it follows in ``SPEC.md``:
+What it follows, from the project's docs:
 
-- section 1, conventions: monogram notation, camera frame (+z optical axis, +x right,
-  +y down), pinhole projection, twist V_C = [v; w] expressed in C with
+- the conventions (docs/conventions.md): monogram notation, camera frame (+z optical axis,
+  +x right, +y down), pinhole projection, twist V_C = [v; w] expressed in C with
   pdot_WC = R_WC v and Rdot_WC = R_WC [w]x, and the point interaction matrix L;
-- section 2, the standard set-up (800 px focal length, 1024 x 1024 image, principal
-  point (512, 512), the six target points, W = O, goal X_OD = (I, (0, 0, -1.5)));
-- section 3, laws 1 (PBVS) and 2 (shortest-path position-based), using the true pose;
-- section 5, ``time_to_convergence_s``: located by a terminal event function (witness)
+- the standard set-up (docs/setup.md): 800 px focal length, 1024 x 1024 image, principal
+  point (512, 512), the six target points, W = O, goal X_OD = (I, (0, 0, -1.5));
+- the PBVS and shortest-path position-based laws (docs/laws/pbvs.md,
+  docs/laws/shortest-path.md), using the true pose;
+- ``time_to_convergence_s`` (docs/metrics.md): located by a terminal event function (witness)
   on the mean pixel error, never rounded to a step;
-- section 6, the initial poses of the five tasks.
+- the initial poses of the five tasks (docs/tasks.md).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ FOCAL_PX = 800.0
 PRINCIPAL_POINT = np.array([512.0, 512.0])
 IMAGE_SIZE = (1024, 1024)
 
-#: Target points in O (= W), metres, one per row (SPEC section 2).
+#: Target points in O (= W), metres, one per row (docs/setup.md).
 TARGET_POINTS_O = np.array(
     [
         [-0.25, -0.25, 0.0],
@@ -137,7 +138,7 @@ def mean_pixel_error(image_points: np.ndarray) -> float:
 
 # ------------------------------------------------------------------------------ tasks
 def initial_pose(task: str, amount: float) -> np.ndarray:
-    """Initial camera pose X_WC(0) for a SPEC section 6 task (degrees or metres)."""
+    """Initial camera pose X_WC(0) for a task of docs/tasks.md (degrees or metres)."""
     if task == "optical-axis-rotation":
         return X_WD @ rot_z(amount)
     if task == "optical-axis-translation":
@@ -153,13 +154,14 @@ def initial_pose(task: str, amount: float) -> np.ndarray:
 
 # ----------------------------------------------------------------------- control laws
 def pbvs_twist(X_WC: np.ndarray, *, gain: float = 1.0) -> np.ndarray:
-    """SPEC section 3 law 1: v = gain p_CD, w = gain theta*u(R_CD)."""
+    """PBVS (docs/laws/pbvs.md): v = gain p_CD, w = gain theta*u(R_CD)."""
     X_CD = inv_pose(X_WC) @ X_OD
     return gain * np.concatenate([X_CD[:3, 3], theta_u(X_CD[:3, :3])])
 
 
 def shortest_path_twist(X_WC: np.ndarray, *, gain: float = 1.0) -> np.ndarray:
-    """SPEC section 3 law 2: straight camera path and straight object-origin image path."""
+    """The shortest-path law (docs/laws/shortest-path.md): straight camera path and straight
+    object-origin image path."""
     X_CO = inv_pose(X_WC)
     X_CD = X_CO @ X_OD
     X, Y, Z = X_CO[:3, 3]
