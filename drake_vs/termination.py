@@ -94,7 +94,7 @@ class Termination:
         q = self._q_port.Eval(context) if self._q_port is not None else None
         t = root_context.get_time()
         fault = self._trial_stages.fault
-        self._trial_stages.clear()  # the step is accepted
+        self._trial_stages.accept(t, context.get_continuous_state_vector().CopyToVector())
         step, self._last_t = t - self._last_t, t
         found = self.check(state, t, q)
         if found is not None and found[0] == "diverged" and fault is not None:

@@ -8,6 +8,9 @@ is not finite and retry it smaller, and the run's termination is decided on acce
 only (``drake_vs.termination``). What was met is kept here, so that a run that cannot step
 past it (the trajectory reaches the degenerate set) ends with its reason, not as a failure
 of the integrator.
+
+An evaluation at the last accepted state itself (the first stage of every step from there,
+after a new camera frame, say) is no trial: every retry would meet it again, so it raises.
 """
 
 from __future__ import annotations
@@ -38,10 +41,22 @@ class TrialStages:
 
     def __init__(self) -> None:
         self.fault: StageFault | None = None
+        self._accepted: tuple[float, np.ndarray] | None = None
 
     def clear(self) -> None:
-        """Forget what the evaluations met (at an accepted step, or a new run)."""
+        """Forget what the evaluations met, and the accepted state (a new run)."""
         self.fault = None
+        self._accepted = None
+
+    def accept(self, time_s: float, state: np.ndarray) -> None:
+        """A step ended at this accepted time and (continuous) state: forget the trials."""
+        self.fault = None
+        self._accepted = (time_s, state)
+
+    def _at_accepted_state(self, context) -> bool:
+        return (self._accepted is not None and context.get_time() == self._accepted[0]
+                and np.array_equal(context.get_continuous_state_vector().CopyToVector(),
+                                   self._accepted[1]))
 
     def derivatives(self, context, rate: Callable[[], np.ndarray], size: int) -> np.ndarray:
         """``rate()``, or ``size`` NaNs (which make the integrator reject the step) when it
@@ -57,6 +72,8 @@ class TrialStages:
         except np.linalg.LinAlgError as error:  # e.g. an SVD of a non-finite trial state
             fault = StageFault(DegenerateGeometryError(
                 f"linear algebra failed: {error}", reason="singular"), context.get_time())
+        if self._at_accepted_state(context):
+            raise fault.error
         # A non-finite trial state follows from an earlier stage's fault: keep that one.
         if self.fault is None or fault.reason != "diverged":
             self.fault = fault

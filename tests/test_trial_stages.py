@@ -1,7 +1,9 @@
 """Degenerate geometry at a trial stage of a step: the step is rejected, never the run
 (drake_vs.trial_stages), and a state-only output never keeps a rejected trial's value."""
 
+import contextlib
 import math
+import signal
 
 import numpy as np
 import pytest
@@ -84,6 +86,46 @@ def test_a_trajectory_that_reaches_degenerate_geometry_ends_with_its_reason():
     assert result.metrics.termination == "singular", result.termination_message
     assert "no step past it" in result.termination_message
     assert result.t[-1] == pytest.approx(math.log(distance / radius), abs=1e-5)
+
+
+@contextlib.contextmanager
+def _at_most(seconds: int):
+    """Fail, rather than hang, when the block takes longer than ``seconds``."""
+    def expire(signum, frame):
+        raise TimeoutError(f"still running after {seconds} s")
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_a_frame_that_makes_the_law_undefined_ends_the_run_at_the_frame():
+    # With a frame period the law reads a held image: once a frame makes it undefined, it is
+    # undefined at the first stage of every step from that frame's time, the accepted state
+    # itself, so no retry can help; the run ends at that frame (it used to retry for ever).
+    period = 0.1
+    scenario = scenario_with(PBVS, stop_at_convergence=False, sensor={"frame_period_s": period})
+    runner = ServoRunner(scenario)
+    controller = runner.loop.controller
+    radius = 0.1
+    law = controller.velocity
+
+    def undefined_near_the_goal(X_CO, X_CD):
+        if np.linalg.norm(X_CD.translation()) < radius:
+            raise DegenerateGeometryError("undefined near the goal", reason="singular")
+        return law(X_CO, X_CD)
+
+    controller.velocity = undefined_near_the_goal
+    with _at_most(60):
+        result = runner.run(scenario)
+    assert result.metrics.termination == "singular", result.termination_message
+    frames = result.t[-1] / period
+    assert frames == pytest.approx(round(frames), abs=1e-9)  # at a frame's time
+    distances = np.linalg.norm(result.p_WC - result.p_WD, axis=1)
+    assert distances[-1] < radius < distances[-2]  # the first frame within the radius
 
 
 def test_trial_stages_keep_the_first_cause_over_a_non_finite_consequence():
