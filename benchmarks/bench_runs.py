@@ -4,7 +4,7 @@ Run:  python benchmarks/bench_runs.py [--repeats 7]
 
 For each law, estimator and task it reports the median wall time of ``run_task`` (diagram
 build, simulation, metrics), of the simulation alone, the integrator's steps and derivative
-evaluations, µs per derivative evaluation, and the ratio to ``tests/reference_loop.py``
+evaluations, µs per derivative evaluation, and the ratio to ``tests/support/reference_loop.py``
 (the same closed loop on the true pose in plain numpy, solved by scipy's RK45 with the same
 tolerances) timed in the same process. The hybrid law is compared with the reference loop of
 the shortest-path law, which it equals on exact data; the comparison laws have no reference

@@ -240,7 +240,8 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
         "partly" if pbvs_largest_px > 1.5 * others_largest_px else "no",
         "" if leaves_near_50 else
         "PBVS's excursion grows much faster than the other two laws' (the drift is there), "
-        "but with this target and camera it stays inside the 1024 × 1024 image up to 80°",
+        "but with this target and camera it stays inside the 1024 × 1024 image up to "
+        f"{amounts.max():g}°",
     ))
     kept = all(not r["features_left_image"] for r in rows
                if r["task"] == task and r["method"] in ("shortest-path", "deguchi"))
@@ -248,7 +249,7 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
         "6", "The shortest-path law and Deguchi's keep the features in view.",
         "no feature left the image" if kept else "a feature left the image",
         _verdict(kept)))
-    if trajectories:
+    if trajectories and {"pbvs", "shortest-path", "deguchi"} <= set(trajectories):
         offset_px = {m: float(np.nanmax(np.abs(trajectories[m]["image_points"]
                                                - IMAGE_CENTRE_PX))) for m in trajectories}
         similar = (abs(offset_px["shortest-path"] - offset_px["deguchi"])
@@ -265,8 +266,8 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
 
 def findings(rows: list[dict], trajectories: dict | None = None) -> list[Finding]:
     """Every one of the paper's findings (docs/studies/benchmark.md) whose task the table
-    sweeps for all three of the paper's laws; Fig. 7's only with ``trajectories`` (method →
-    its logged ``image_points``, n × 2N px)."""
+    sweeps for all three of the paper's laws; Fig. 7's only with ``trajectories`` of all three
+    (method → its logged ``image_points``, n × 2N px)."""
     checks = {"optical-axis-rotation": optical_axis_rotation,
               "optical-axis-translation": optical_axis_translation,
               "y-axis-rotation": y_axis_rotation,

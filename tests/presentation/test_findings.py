@@ -303,6 +303,18 @@ def test_image_trajectories(offsets, agrees):
         (("PBVS", "pbvs"), (SP, "shortest-path"), (DEG, "deguchi"))))
 
 
+def test_no_image_trajectory_finding_without_all_three_laws():
+    # A study whose paper_methods leave out a law has no trajectory of it: no Fig. 7 claim.
+    partial = trajectories({"pbvs": 332.0, "shortest-path": 223.0})
+    assert [f.figure for f in findings(general_rows(), partial)] == ["6", "6"]
+
+
+def test_the_sweep_end_is_the_one_swept():
+    rows = [r for r in general_rows() if r["amount"] <= 60.0]
+    leaves = finding([dict(r, features_left_image=False) for r in rows], LEAVES)
+    assert leaves.reason.endswith("image up to 60°")
+
+
 # --- Which findings the table gives -----------------------------------------------------
 
 def test_only_tasks_swept_for_all_three_laws():
