@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set up and run every test, from nothing: for each supported Python found on this machine
 # (python3, and python3.12 where it exists, which gets the newest Drake), make a virtual
-# environment, install drake-vs with its test extra, lint with ruff and run pytest.
+# environment, install drake-vs with its test and docs extras, lint with ruff and run pytest;
+# then build the documentation, strict (a warning, a broken reference or a page outside the
+# table of contents fails), into docs/_build/html.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -18,10 +20,17 @@ run_tests() {  # $1: interpreter, $2: virtual environment folder
   echo "== tests on $("$1" --version 2>&1) in $2"
   [ -x "$2/bin/python" ] || "$1" -m venv "$2"
   "$2/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
-  "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e ".[test]"
+  "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e ".[test,docs]"
   "$2/bin/python" -m pip show drake | grep -i '^version' | sed 's/^/drake /'
   "$2/bin/ruff" check drake_vs tests experiments benchmarks
   "$2/bin/python" -m pytest -q
+}
+
+build_docs() {  # $1: virtual environment folder
+  echo "== documentation, strict, into docs/_build/html"
+  local start=${SECONDS}
+  "$1/bin/python" -m sphinx -W --keep-going -n -q -E -b html docs docs/_build/html
+  echo "documentation built in $((SECONDS - start)) s: open docs/_build/html/index.html"
 }
 
 # The replay's browser test needs Chromium (Debian's package); without it that test is skipped.
@@ -32,6 +41,7 @@ if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt
 fi
 
 run_tests python3 .venv-test
+build_docs .venv-test
 python312=$(find_python312 || true)
 if [ -n "${python312}" ] && [ "$(python3 -c 'import sys; print(sys.version_info[:2])')" != "(3, 12)" ]; then
   run_tests "${python312}" .venv-test-py312
