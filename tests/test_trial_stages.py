@@ -66,13 +66,10 @@ def test_a_trial_stage_past_the_degenerate_set_shrinks_the_step():
     assert state[6] > -0.5
 
 
-def test_a_trajectory_that_reaches_degenerate_geometry_ends_with_its_reason():
-    # PBVS moves the camera centre straight to the goal, its distance d(t) = d₀ e^{−λt}; a
-    # law made undefined within r of the goal ends the run where d = r: t = ln(d₀ / r) / λ.
-    scenario = scenario_with(PBVS, stop_at_convergence=False)
+def _runner_undefined_near_the_goal(scenario, radius: float) -> ServoRunner:
+    """A PBVS loop whose law is undefined (singular) within ``radius`` of the goal."""
     runner = ServoRunner(scenario)
     controller = runner.loop.controller
-    radius = 0.1
     law = controller.velocity
 
     def undefined_near_the_goal(X_CO, X_CD):
@@ -81,6 +78,15 @@ def test_a_trajectory_that_reaches_degenerate_geometry_ends_with_its_reason():
         return law(X_CO, X_CD)
 
     controller.velocity = undefined_near_the_goal
+    return runner
+
+
+def test_a_trajectory_that_reaches_degenerate_geometry_ends_with_its_reason():
+    # PBVS moves the camera centre straight to the goal, its distance d(t) = d₀ e^{−λt}; a
+    # law made undefined within r of the goal ends the run where d = r: t = ln(d₀ / r) / λ.
+    scenario = scenario_with(PBVS, stop_at_convergence=False)
+    radius = 0.1
+    runner = _runner_undefined_near_the_goal(scenario, radius)
     result = runner.run(scenario)
     distance = np.linalg.norm(result.p_WC[0] - result.p_WD)
     assert result.metrics.termination == "singular", result.termination_message
@@ -108,17 +114,8 @@ def test_a_frame_that_makes_the_law_undefined_ends_the_run_at_the_frame():
     # itself, so no retry can help; the run ends at that frame (it used to retry for ever).
     period = 0.1
     scenario = scenario_with(PBVS, stop_at_convergence=False, sensor={"frame_period_s": period})
-    runner = ServoRunner(scenario)
-    controller = runner.loop.controller
     radius = 0.1
-    law = controller.velocity
-
-    def undefined_near_the_goal(X_CO, X_CD):
-        if np.linalg.norm(X_CD.translation()) < radius:
-            raise DegenerateGeometryError("undefined near the goal", reason="singular")
-        return law(X_CO, X_CD)
-
-    controller.velocity = undefined_near_the_goal
+    runner = _runner_undefined_near_the_goal(scenario, radius)
     with _at_most(60):
         result = runner.run(scenario)
     assert result.metrics.termination == "singular", result.termination_message
