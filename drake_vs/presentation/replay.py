@@ -30,7 +30,7 @@ FRAMES_PER_SECOND = 30
 SPACING_M = 1.6  # between the runs drawn side by side
 # Meshcat's default view: a 75° vertical field of view; the width is assumed at least 4:3.
 VIEW_HALF_ANGLE_RAD = math.radians(75.0 / 2)
-VIEW_ASPECT = 4 / 3
+VIEW_WIDTH_TO_HEIGHT = 4 / 3
 VIEW_MARGIN = 1.15
 
 
@@ -105,7 +105,7 @@ def view_for(points: np.ndarray | None, count: int) -> tuple[np.ndarray, np.ndar
     centre, half = (low + high) / 2, (high - low) / 2
     tangent = math.tan(VIEW_HALF_ANGLE_RAD)
     distance = half[1] + VIEW_MARGIN * max(half[2] / tangent,
-                                           half[0] / (tangent * VIEW_ASPECT))
+                                           half[0] / (tangent * VIEW_WIDTH_TO_HEIGHT))
     return centre - np.array([0.0, max(distance, fixed), 0.0]), centre
 
 

@@ -13,8 +13,8 @@ from support.meshcat_html import commands
 from drake_vs import run_task
 from drake_vs.cli import main
 from drake_vs.presentation.replay import (
-    VIEW_ASPECT,
     VIEW_HALF_ANGLE_RAD,
+    VIEW_WIDTH_TO_HEIGHT,
     replay_html,
     view_for,
 )
@@ -207,7 +207,7 @@ def _outside_view(camera, target, points) -> np.ndarray:
     depth = relative @ forward
     tangent = math.tan(VIEW_HALF_ANGLE_RAD)
     inside = ((depth > 0) & (np.abs(relative @ up) < tangent * depth)
-              & (np.abs(relative @ right) < tangent * VIEW_ASPECT * depth))
+              & (np.abs(relative @ right) < tangent * VIEW_WIDTH_TO_HEIGHT * depth))
     return points[~inside]
 
 
