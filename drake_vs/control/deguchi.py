@@ -1,6 +1,12 @@
 """Deguchi's decoupled law (docs/laws/deguchi.md; Deguchi 1998): translation on the shortest
 path, rotation by the image Jacobian, v = λ p_CD, ω = L_ω⁺ (−λ (s − s*) − L_v v), with L
-stacked over all points at their true depths (as the paper evaluates it)."""
+stacked over all points at their true depths (as the paper evaluates it).
+
+Its task error is e = (p_CD, s − s*) (3 + 2N): the translation it drives straight, as PBVS,
+and the normalised image error that the rotation reduces in the least-squares sense
+(``deguchi_error``). The law is linear in λ, V_C(λ) = λ V_C(1): v = λ p_CD, and ω = L_ω⁺ b
+with b linear in λ and v.
+"""
 
 from __future__ import annotations
 
@@ -33,10 +39,18 @@ def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: n
     return np.concatenate([v, w])
 
 
-class DeguchiController(ImageBasedController):
-    """Deguchi's law: ``image_points`` + ``depths`` + ``X_CO`` → ``V_C``.
+def deguchi_error(xy: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray) -> np.ndarray:
+    """Deguchi's task error e = (p_CD, s − s*) (3 + 2N,): metres, then the normalised image
+    error [x₁ − x₁*, y₁ − y₁*, …] (docs/laws/deguchi.md)."""
+    return np.concatenate([np.asarray(p_CD, dtype=float),
+                           (np.asarray(xy, dtype=float) - xy_star).ravel()])
 
-    Ports: those of ImageBasedController, and
+
+class DeguchiController(ImageBasedController):
+    """Deguchi's law: ``image_points`` + ``depths`` + ``X_CO`` → ``V_C``, and ``error``
+    (3 + 2N) by :func:`deguchi_error`.
+
+    Ports: those of ImageBasedController (its ``error`` of size 3 + 2N), and
 
     - input ``X_CO``: abstract RigidTransform, the pose estimate that gives p_CD.
 
@@ -56,3 +70,10 @@ class DeguchiController(ImageBasedController):
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         p_CD = self._X_CO.Eval(context).multiply(self.X_OD.translation())
         return deguchi_velocity(xy, Z, self.xy_star, p_CD, self.gain)
+
+    def error_size(self) -> int:
+        return 3 + 2 * self.count
+
+    def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        p_CD = self._X_CO.Eval(context).multiply(self.X_OD.translation())
+        return deguchi_error(xy, self.xy_star, p_CD)

@@ -27,12 +27,16 @@ def plane_distance_from_goal(X_OD: RigidTransform, target: Target) -> float:
 
 
 class HomographyBasedController(LeafSystem):
-    """A controller with input ``homography`` and output ``V_C``; subclasses give the law.
+    """A controller with input ``homography`` and outputs ``V_C`` and ``error``; subclasses
+    give the law.
 
     Ports:
 
     - input ``homography``: abstract HomographyEstimate, from a HomographyEstimator.
     - output ``V_C``: vector 6, the camera twist [v (m/s); ω (rad/s)] in C.
+    - output ``error``: vector ``error_size()`` (6 unless a law says otherwise), the law's
+      task error e, zero at the goal (docs/laws/index.md). Declared when the subclass gives
+      ``error``; computed only when evaluated, apart from ``V_C``.
 
     Args:
         X_OD: the goal pose; with ``target`` it gives the default d̂* (the true d*).
@@ -60,10 +64,24 @@ class HomographyBasedController(LeafSystem):
         )
         self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
                                      prerequisites_of_calc={self._homography.ticket()})
+        if type(self).error is not HomographyBasedController.error:
+            self.DeclareVectorOutputPort("error", self.error_size(), self._calc_error,
+                                         prerequisites_of_calc={self._homography.ticket()})
 
     def _calc_V_C(self, context, output) -> None:
         output.SetFromVector(self.velocity(self._homography.Eval(context)))
 
+    def _calc_error(self, context, output) -> None:
+        output.SetFromVector(self.error(self._homography.Eval(context)))
+
     def velocity(self, estimate: HomographyEstimate) -> np.ndarray:
         """The law's twist V_C for one homography estimate."""
+        raise NotImplementedError
+
+    def error_size(self) -> int:
+        """The size of the law's error e."""
+        return 6
+
+    def error(self, estimate: HomographyEstimate) -> np.ndarray:
+        """The law's task error e (``error_size()``,) for one homography estimate."""
         raise NotImplementedError

@@ -6,6 +6,12 @@ the optical axis by ω_z = λ θu_z(R_CD) (eq. 14), and moves one plane point's 
 the principal point with (ω_x, ω_y) as in law 2 (eq. 15), its depth from eq. 12:
 1/Z = nᵀm / (d̂* (1 + nᵀ p_CD/d*)), n = R_CD n_D. With exact data and d̂* = d* it is the
 shortest-path law.
+
+Its task error is e = (p_CD/d*, x, y, θu_z(R_CD)), the translation as the decomposition gives
+it, the control point's normalised image, and the optical-axis rotation (``hybrid_error``). The
+law is linear in λ, V_C(λ) = λ V_C(1): v and ω_z are λ times functions of the estimate, and
+(ω_x, ω_y) solve the 2×2 system of the shortest-path law, whose right-hand side is linear in
+λ, v and ω_z.
 """
 
 from __future__ import annotations
@@ -60,10 +66,31 @@ def hybrid_velocity(
     return np.array([*v.tolist(), w_x, w_y, w_z])
 
 
+def hybrid_error(H: np.ndarray, decomposition: HomographyDecomposition, *,
+                 control_ray_D: np.ndarray = PRINCIPAL_RAY) -> np.ndarray:
+    """The hybrid law's task error e = (p_CD/d*, x, y, θu_z(R_CD)) (6,) (docs/laws/hybrid.md):
+    the translation in units of the goal distance d*, the control point's normalised image
+    (which the law drives to the principal point), and radians.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when the control point lies in the image
+            plane, where its image is undefined.
+    """
+    m_x, m_y, m_z = (H @ control_ray_D).tolist()
+    if not abs(m_z) > 1e-12:
+        raise DegenerateGeometryError("hybrid law: the control point lies in the image plane",
+                                      reason="singular")
+    return np.array([*decomposition.t_CD.tolist(), m_x / m_z, m_y / m_z,
+                     float(theta_u(decomposition.R_CD)[2])])
+
+
 class HybridController(HomographyBasedController):
-    """The hybrid law: ``homography`` → ``V_C`` (docs/laws/hybrid.md; ports and arguments as
-    HomographyBasedController)."""
+    """The hybrid law: ``homography`` → ``V_C``, and ``error`` (6) by :func:`hybrid_error`
+    (docs/laws/hybrid.md; ports and arguments as HomographyBasedController)."""
 
     def velocity(self, estimate: HomographyEstimate) -> np.ndarray:
         return hybrid_velocity(estimate.H, estimate.decomposition, gain=self.gain,
                                goal_distance_estimate_m=self.goal_distance_estimate_m)
+
+    def error(self, estimate: HomographyEstimate) -> np.ndarray:
+        return hybrid_error(estimate.H, estimate.decomposition)

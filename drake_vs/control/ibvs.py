@@ -1,5 +1,11 @@
 """Image-based visual servoing (docs/laws/ibvs.md; Hutchinson, Hager and Corke 1996;
-Chaumette 1998): V_C = −λ L̂⁺ (s − s*), s the normalised image points."""
+Chaumette 1998): V_C = −λ L̂⁺ (s − s*), s the normalised image points.
+
+Its task error is e = s − s* (2N), and the law is linear in λ, V_C(λ) = λ V_C(1). The error
+obeys ė = L V_C = −λ L L̂⁺ e: with L̂ = L at the true current depths and three points (L square
+and invertible) e(t) = e(0) e^(−λt) exactly; with more points only e's part in the range of L
+decays so.
+"""
 
 from __future__ import annotations
 
@@ -46,8 +52,15 @@ def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np
                                        what="the IBVS interaction matrix")
 
 
+def ibvs_error(xy: np.ndarray, xy_star: np.ndarray) -> np.ndarray:
+    """IBVS's task error e = s − s* (2N,), the normalised image points (N×2 each) stacked as
+    [x₁ − x₁*, y₁ − y₁*, …] (docs/laws/ibvs.md)."""
+    return (np.asarray(xy, dtype=float) - xy_star).ravel()
+
+
 class IbvsController(ImageBasedController):
-    """IBVS: ``image_points`` + ``depths`` → ``V_C`` (ports as ImageBasedController).
+    """IBVS: ``image_points`` + ``depths`` → ``V_C``, and ``error`` (2N) by
+    :func:`ibvs_error` (ports as ImageBasedController).
 
     Args:
         X_OD: the goal pose (gives s* and Z*).
@@ -69,3 +82,6 @@ class IbvsController(ImageBasedController):
 
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         return ibvs_velocity(xy, Z, self.xy_star, self.Z_star, self.gain, self.depth_mode)
+
+    def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        return ibvs_error(xy, self.xy_star)

@@ -20,7 +20,8 @@ def desired_view(X_OD: RigidTransform, target: Target) -> tuple[np.ndarray, np.n
 
 
 class ImageBasedController(LeafSystem):
-    """A controller with inputs ``image_points`` and ``depths`` and output ``V_C``.
+    """A controller with inputs ``image_points`` and ``depths`` and outputs ``V_C`` and
+    ``error``.
 
     Ports:
 
@@ -28,9 +29,13 @@ class ImageBasedController(LeafSystem):
     - input ``depths``: vector N, the points' depths in C, metres (the true depths, as
       Gans et al. 2003 and the paper use for the image Jacobian).
     - output ``V_C``: vector 6, the commanded twist [v (m/s); ω (rad/s)] in C.
+    - output ``error``: vector ``error_size()`` (2N unless a law says otherwise), the law's
+      task error e, zero at the goal (docs/laws/index.md). Declared when the subclass gives
+      ``error``; computed only when evaluated, apart from ``V_C``.
 
-    Subclasses give the law in ``velocity(context, xy, Z)``, with xy the normalised image
-    points (N×2) and Z the depths (N,); ``self.xy_star`` and ``self.Z_star`` hold the goal view.
+    Subclasses give the law in ``velocity(context, xy, Z)`` and its error in
+    ``error(context, xy, Z)``, with xy the normalised image points (N×2) and Z the depths
+    (N,); ``self.xy_star`` and ``self.Z_star`` hold the goal view.
 
     Args:
         X_OD: the goal pose of the camera in the target frame (gives the desired image).
@@ -58,12 +63,31 @@ class ImageBasedController(LeafSystem):
         self._depths = self.DeclareVectorInputPort("depths", self.count)
         self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
                                      prerequisites_of_calc={self.all_input_ports_ticket()})
+        if type(self).error is not ImageBasedController.error:
+            self.DeclareVectorOutputPort("error", self.error_size(), self._calc_error,
+                                         prerequisites_of_calc={self.all_input_ports_ticket()})
+
+    def _normalised_points(self, context) -> np.ndarray:
+        uv = check_image_points(self._image_points.Eval(context), self.count)
+        return self._camera.normalised(uv)
 
     def _calc_V_C(self, context, output) -> None:
-        uv = check_image_points(self._image_points.Eval(context), self.count)
-        xy = self._camera.normalised(uv)
+        xy = self._normalised_points(context)
         output.SetFromVector(self.velocity(context, xy, self._depths.Eval(context)))
+
+    def _calc_error(self, context, output) -> None:
+        xy = self._normalised_points(context)
+        output.SetFromVector(self.error(context, xy, self._depths.Eval(context)))
 
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         """The law's twist V_C (6,) for normalised image points xy (N×2) at depths Z (N,)."""
+        raise NotImplementedError
+
+    def error_size(self) -> int:
+        """The size of the law's error e (``self.count`` is N)."""
+        return 2 * self.count
+
+    def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        """The law's task error e (``error_size()``,) for normalised image points xy (N×2) at
+        depths Z (N,)."""
         raise NotImplementedError

@@ -8,6 +8,11 @@ mean depth makes ln Z decay as e^(−λt) for a fronto-parallel plane; Corke and
 used the linear σ* − σ with a tuned gain). The other four axes are IBVS with the z-axis
 motion compensated: (v_x, v_y, ω_x, ω_y) = L_xy⁺ (−λ (s − s*) − L_z (v_z, ω_z)). Their
 repulsive potential at the image border is not part of the law here.
+
+Its task error is e = (s − s*, ln(σ*/σ), wrap(θ − θ*)) (2N + 2, ``partitioned_error``): the
+image error that the four-axis IBVS reduces, then the two features of the z axes. The law is
+linear in λ, V_C(λ) = λ V_C(1): v_z and ω_z are λ times image functions, and the four other
+axes solve a least-squares problem whose right-hand side is linear in λ, v_z and ω_z.
 """
 
 from __future__ import annotations
@@ -48,6 +53,25 @@ def longest_segment(xy: np.ndarray) -> tuple[int, int]:
     return (int(min(i, j)), int(max(i, j)))
 
 
+def partitioned_error(xy: np.ndarray, xy_star: np.ndarray, *, segment: tuple[int, int],
+                      polygon: np.ndarray) -> np.ndarray:
+    """The partitioned law's task error (2N + 2,) (Corke and Hutchinson 2001, see the module
+    docstring): [x₁ − x₁*, y₁ − y₁*, …, ln(σ*/σ), wrap(θ − θ*)], σ the square root of the
+    polygon's image area and θ the segment's angle, wrapped to [−π, π].
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when the image polygon has no area.
+    """
+    area, area_star = abs(polygon_area(xy[polygon])), abs(polygon_area(xy_star[polygon]))
+    if not (area > 0.0 and area_star > 0.0):
+        raise DegenerateGeometryError("partitioned law: the image polygon has no area",
+                                      reason="singular")
+    angle_error = segment_angle(xy, segment) - segment_angle(xy_star, segment)
+    return np.concatenate([(xy - xy_star).ravel(),
+                           [0.5 * math.log(area_star / area),
+                            math.remainder(angle_error, 2.0 * math.pi)]])
+
+
 def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gain: float, *,
                          segment: tuple[int, int], polygon: np.ndarray) -> np.ndarray:
     """V_C of the partitioned law (Corke and Hutchinson 2001), see the module docstring.
@@ -79,7 +103,8 @@ def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gai
 
 
 class PartitionedController(ImageBasedController):
-    """The partitioned law: ``image_points`` + ``depths`` → ``V_C``.
+    """The partitioned law: ``image_points`` + ``depths`` → ``V_C``, and ``error`` (2N + 2)
+    by :func:`partitioned_error` (ports as ImageBasedController).
 
     Args:
         X_OD: the goal pose (gives s*).
@@ -106,3 +131,9 @@ class PartitionedController(ImageBasedController):
     def velocity(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         return partitioned_velocity(xy, Z, self.xy_star, self.gain, segment=self.segment,
                                     polygon=self.polygon)
+
+    def error_size(self) -> int:
+        return 2 * self.count + 2
+
+    def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+        return partitioned_error(xy, self.xy_star, segment=self.segment, polygon=self.polygon)

@@ -1,4 +1,10 @@
-"""Position-based visual servoing (docs/laws/pbvs.md; paper eq. 2)."""
+"""Position-based visual servoing (docs/laws/pbvs.md; paper eq. 2).
+
+The task error is the goal's pose in the camera frame, e = (p_CD, θu(R_CD)), and the law is
+V_C = λ e: linear in λ, so V_C(λ) = λ V_C(1). Along the ideal closed loop ‖p_CD‖ and θ both
+fall as e^(−λt) (ṗ_CD = −v − ω × p_CD is −λ p_CD plus a part normal to p_CD, and the rotation
+keeps its axis), so ‖e(t)‖ = ‖e(0)‖ e^(−λt).
+"""
 
 from __future__ import annotations
 
@@ -24,8 +30,15 @@ def pbvs_velocity(R_CD: np.ndarray, p_CD: np.ndarray, gain: float) -> np.ndarray
     return gain * np.concatenate([p_CD, theta_u(R_CD)])
 
 
+def pbvs_error(R_CD: np.ndarray, p_CD: np.ndarray) -> np.ndarray:
+    """PBVS's task error e = (p_CD, θu(R_CD)) (6,), metres and radians (docs/laws/pbvs.md):
+    zero at the goal, and V_C = λ e."""
+    return np.concatenate([np.asarray(p_CD, dtype=float), theta_u(R_CD)])
+
+
 class PbvsController(PoseBasedController):
-    """PBVS: ``X_CO`` → ``V_C`` by :func:`pbvs_velocity` (ports as PoseBasedController).
+    """PBVS: ``X_CO`` → ``V_C`` by :func:`pbvs_velocity`, and ``error`` (6) by
+    :func:`pbvs_error` (ports as PoseBasedController).
 
     Args:
         X_OD: the goal pose of the camera in the target frame.
@@ -34,3 +47,6 @@ class PbvsController(PoseBasedController):
 
     def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         return pbvs_velocity(X_CD.rotation().matrix(), X_CD.translation(), self.gain)
+
+    def error(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        return pbvs_error(X_CD.rotation().matrix(), X_CD.translation())

@@ -5,6 +5,10 @@ the optical-axis rotation is PBVS's (ω_z = λ θu_z), and ω_x, ω_y make the i
 object origin obey d(x_o, y_o)/dt = −λ (x_o, y_o), a straight line to the principal point.
 The paper's printed closed form (eq. 7–8) has sign errors; this follows the form derived from
 the interaction matrix L (docs/laws/shortest-path.md, docs/conventions.md).
+
+The law is linear in λ, V_C(λ) = λ V_C(1): v and ω_z are λ times functions of the pose, and
+(ω_x, ω_y) solve a 2×2 system whose right-hand side is linear in λ, v and ω_z
+(``rotation_for_image_point``).
 """
 
 from __future__ import annotations
@@ -69,8 +73,30 @@ def shortest_path_velocity(
     return np.array([*v.tolist(), w_x, w_y, w_z])
 
 
+def shortest_path_error(R_CD: np.ndarray, p_CD: np.ndarray, p_CO: np.ndarray) -> np.ndarray:
+    """The shortest-path law's task error e = (p_CD, x_o, y_o, θu_z(R_CD)) (6,): metres, the
+    normalised image of the object origin, radians (docs/laws/shortest-path.md).
+
+    In the ideal loop ‖p_CD‖ and (x_o, y_o) decay as e^(−λt) exactly; θu_z, which the law
+    feeds back as ω_z = λ θu_z, only nearly so (ω_x and ω_y change it too).
+
+    Raises:
+        DegenerateGeometryError: (``singular``) when the object origin lies in the camera's
+            image plane, where (x_o, y_o) and the law are undefined.
+    """
+    X, Y, Z = np.asarray(p_CO, dtype=float).tolist()
+    if not abs(Z) > MIN_ORIGIN_DEPTH_M:
+        raise DegenerateGeometryError(
+            f"shortest-path law: object origin depth Z = {Z:.3g} m lies in the image plane",
+            reason="singular",
+        )
+    return np.array([*np.asarray(p_CD, dtype=float).tolist(), X / Z, Y / Z,
+                     float(theta_u(R_CD)[2])])
+
+
 class ShortestPathController(PoseBasedController):
-    """The shortest-path law: ``X_CO`` → ``V_C`` (ports as PoseBasedController).
+    """The shortest-path law: ``X_CO`` → ``V_C``, and ``error`` (6) by
+    :func:`shortest_path_error` (ports as PoseBasedController).
 
     Args:
         X_OD: the goal pose of the camera in the target frame (its optical axis should pass
@@ -82,3 +108,7 @@ class ShortestPathController(PoseBasedController):
         return shortest_path_velocity(
             X_CD.rotation().matrix(), X_CD.translation(), X_CO.translation(), self.gain
         )
+
+    def error(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        return shortest_path_error(X_CD.rotation().matrix(), X_CD.translation(),
+                                   X_CO.translation())

@@ -9,6 +9,8 @@ component decay as e^(−λt): the reference point moves on a straight line in t
 Everything comes from the homography (no 3-D model): R_CD and p_CD/d* from its
 decomposition, the reference point's image m ∝ H m*, and, with n = R_CD n_D (paper eq. 12),
 ρ = (1 + nᵀ p_CD/d*) (n_Dᵀ m*) / (nᵀ m). Only Ẑ* = d̂* / (n_Dᵀ m*) needs the goal distance.
+The law is linear in λ, V_C(λ) = λ V_C(1): ω = λ θu, and v = Z L_v⁻¹ b with b linear in λ
+and ω. ``two_and_half_d_error`` gives e; in the ideal loop e(t) = e(0) e^(−λt).
 """
 
 from __future__ import annotations
@@ -53,6 +55,20 @@ def two_and_half_d_velocity(
     return np.array([Z * (-b_x - x * b_z), Z * (-b_y - y * b_z), -Z * b_z, w_x, w_y, w_z])
 
 
+def two_and_half_d_error(x: float, y: float, x_star: float, y_star: float,
+                         depth_ratio: float, R_CD: np.ndarray) -> np.ndarray:
+    """2.5-D's task error e = (x − x*, y − y*, log ρ, θu(R_CD)) (6,) (Malis et al. 1999;
+    docs/laws/two-and-half-d.md), ρ = Z/Z*.
+
+    Raises:
+        DegenerateGeometryError: (``singular``) for a non-positive depth ratio.
+    """
+    if not (math.isfinite(depth_ratio) and depth_ratio > 0.0):
+        raise DegenerateGeometryError(f"2.5-D: depth ratio {depth_ratio:.3g} is not positive",
+                                      reason="singular")
+    return np.array([x - x_star, y - y_star, math.log(depth_ratio), *theta_u(R_CD).tolist()])
+
+
 def reference_point_from_homography(
     H: np.ndarray, decomposition: HomographyDecomposition, ray_D: np.ndarray
 ) -> tuple[float, float, float]:
@@ -69,8 +85,8 @@ def reference_point_from_homography(
 
 
 class TwoAndHalfDController(HomographyBasedController):
-    """2.5-D visual servoing: ``homography`` → ``V_C`` (ports and arguments as
-    HomographyBasedController, and:)
+    """2.5-D visual servoing: ``homography`` → ``V_C``, and ``error`` (6) by
+    :func:`two_and_half_d_error` (ports and arguments as HomographyBasedController, and:)
 
     Args:
         reference_ray_D: the reference point's goal-view ray (x*, y*, 1); default the plane
@@ -90,3 +106,9 @@ class TwoAndHalfDController(HomographyBasedController):
         Z_star = self.goal_distance_estimate_m / float(decomposition.n_D @ self._ray_D)
         return two_and_half_d_velocity(x, y, self._ray_D[0], self._ray_D[1], ratio,
                                        decomposition.R_CD, Z_star, self.gain)
+
+    def error(self, estimate: HomographyEstimate) -> np.ndarray:
+        decomposition = estimate.decomposition
+        x, y, ratio = reference_point_from_homography(estimate.H, decomposition, self._ray_D)
+        return two_and_half_d_error(x, y, self._ray_D[0], self._ray_D[1], ratio,
+                                    decomposition.R_CD)
