@@ -31,13 +31,15 @@ def parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run_parser = commands.add_parser("run", help="run one law on one task, print the metrics")
-    run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}")
+    run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}, "
+                            "an installed law (drake-vs laws), or package.module:Name")
     run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
     run_parser.add_argument("--amount", required=True, type=float,
                             help="the task's amount, degrees or metres (docs/tasks.md)")
     run_parser.add_argument("--estimator", default=None,
-                            help="pose estimator: auto (default: fiore for pbvs and "
-                            "shortest-path, homography for hybrid), true, fiore, homography")
+                            help="pose estimator: auto (the law's default: drake-vs laws), "
+                            "true, fiore, homography, none, an installed estimator, or "
+                            "package.module:Name")
     run_parser.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
     run_parser.add_argument("--set", dest="overrides", action="append", default=[],
                             metavar="YAML", help="YAML text of Scenario fields, e.g. "
@@ -89,6 +91,9 @@ def parser() -> argparse.ArgumentParser:
                        help="LocalCluster worker processes (0 = one per core)")
     study.add_argument("--out", type=Path, default=Path("results"),
                        help="results folder (default: ./results)")
+
+    commands.add_parser("laws", help="every law, built-in and installed, with its inputs "
+                        "and estimators; and every estimator")
 
     showcase = commands.add_parser(
         "showcase", help="both laws on every task, as a table, and the diagrams"
@@ -179,6 +184,13 @@ def _command_diagrams(args: argparse.Namespace) -> int:
     return 0
 
 
+def _command_laws(args: argparse.Namespace) -> int:
+    from drake_vs.presentation.law_list import laws_text
+
+    print(laws_text())
+    return 0
+
+
 def _command_showcase(args: argparse.Namespace) -> int:
     columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
                "max_camera_rotation_deg", "max_path_deviation_m", "termination")
@@ -242,7 +254,8 @@ def main(argv: list[str] | None = None) -> int:
         command = {"run": _command_run, "diagrams": _command_diagrams,
                    "showcase": _command_showcase, "reproduce": _command_reproduce,
                    "experiment": _command_experiment, "study": _command_study,
-                   "plot": _command_plot, "replay": _command_replay}[args.command]
+                   "plot": _command_plot, "replay": _command_replay,
+                   "laws": _command_laws}[args.command]
         try:
             return command(args)
         except (ConfigError, RenderError, OSError) as error:

@@ -14,14 +14,17 @@ from pydrake.common.yaml import yaml_dump
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
+from drake_vs import plugins
 from drake_vs.arm.config import ArmConfig
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.camera_realism import Calibration, Sensor
+from drake_vs.command_shaping import AdaptiveGainConfig, VelocityLimits
 from drake_vs.config_types import check_fields, fixed_pose, plain
 from drake_vs.control.ibvs import DEPTH_MODES
 from drake_vs.cost import Limits, check_cost, estimate_cost
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import check_target_for
-from drake_vs.methods import METHODS, check_methods
+from drake_vs.methods import METHODS, check_methods, estimators_of
 from drake_vs.simulator_settings import check_simulator_config, default_simulator_config
 from drake_vs.tasks import TASKS, check_task
 from drake_vs.yaml_layers import layer_yaml, renamed_field_error
@@ -31,68 +34,6 @@ def default_X_OD() -> Transform:
     """The standard goal (docs/setup.md): fronto-parallel, 1.5 m from the target, its optical
     axis through the target's origin."""
     return Transform(translation=[0.0, 0.0, -1.5])
-
-
-@dc.dataclass
-class Sensor:
-    """How the camera measures: continuous and ideal by default (as the paper)."""
-
-    # None: a continuous ideal camera; otherwise images are taken every this many seconds
-    # (a ZeroOrderHold on the image points and depths).
-    frame_period_s: float | None = None
-    # Latency, whole frames between taking an image and its use (a DiscreteTimeDelay).
-    latency_frames: int = 0
-    # Gaussian noise on each pixel coordinate, px (needs a frame period when non-zero).
-    noise_std_px: float = 0.0
-    # Seed of the noise: the same seed gives the same noise.
-    noise_seed: int = 0
-
-    def validate(self) -> None:
-        """Raise ValueError naming the first invalid field."""
-        if self.frame_period_s is not None and not (
-            math.isfinite(self.frame_period_s) and self.frame_period_s > 0
-        ):
-            raise ValueError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
-        if not (math.isfinite(self.noise_std_px) and self.noise_std_px >= 0):
-            raise ValueError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
-        if self.noise_std_px > 0 and self.frame_period_s is None:
-            raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
-                             "once per frame)")
-        if not (isinstance(self.latency_frames, int) and self.latency_frames >= 0):
-            raise ValueError(f"sensor.latency_frames must be a whole number >= 0, got "
-                             f"{self.latency_frames!r}")
-        if self.latency_frames > 0 and self.frame_period_s is None:
-            raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
-        if not 0 <= self.noise_seed < 2**63:
-            raise ValueError(f"sensor.noise_seed must be a whole number >= 0, got "
-                             f"{self.noise_seed!r}")
-
-
-@dc.dataclass
-class Calibration:
-    """How wrong the intrinsics are that the estimators and laws use (the camera that takes
-    the images keeps the true ones)."""
-
-    # The assumed focal length is the true one times this.
-    focal_scale: float = 1.0
-    # The assumed principal point is the true one plus this, px.
-    principal_point_offset_px: list[float] = dc.field(default_factory=lambda: [0.0, 0.0])
-
-    def validate(self) -> None:
-        """Raise ValueError naming the first invalid field."""
-        if not (math.isfinite(self.focal_scale) and self.focal_scale > 0):
-            raise ValueError(f"calibration.focal_scale must be > 0, got {self.focal_scale}")
-        offset = self.principal_point_offset_px
-        if len(offset) != 2 or not all(math.isfinite(v) for v in offset):
-            raise ValueError("calibration.principal_point_offset_px needs 2 finite values")
-
-    def assumed(self, camera: PinholeCamera) -> PinholeCamera:
-        """The intrinsics the estimators and laws believe in."""
-        return dc.replace(
-            camera, focal_px=camera.focal_px * self.focal_scale,
-            principal_point_px=[c + o for c, o in zip(camera.principal_point_px,
-                                                      self.principal_point_offset_px,
-                                                      strict=True)])
 
 
 @dc.dataclass
@@ -157,6 +98,12 @@ class Scenario:
     # The most this run may cost (integrator steps, memory); a scenario that could cost more
     # is refused before it runs (drake_vs.cost).
     limits: Limits = dc.field(default_factory=Limits)
+    # Speed limits on the law's twist, which scale the whole twist to keep its direction
+    # (docs/own-law.md); null: none.
+    saturation: VelocityLimits | None = None
+    # ViSP's adaptive gain λ(‖e‖) in place of the constant gain, e the law's error
+    # (docs/own-law.md); null: the constant gain.
+    adaptive_gain: AdaptiveGainConfig | None = None
 
     def goal_pose(self) -> RigidTransform:
         """X_OD as a RigidTransform."""
@@ -166,12 +113,24 @@ class Scenario:
         """The intrinsics that the estimators and laws use (calibration errors applied)."""
         return self.calibration.assumed(self.camera)
 
+    def law_arguments(self) -> dict:
+        """The keyword arguments that a law from outside the package may take
+        (docs/own-law.md): the goal, the gain, and the assumed camera and target."""
+        return {"X_OD": self.goal_pose(), "gain": self.law_gain(),
+                "camera": self.assumed_camera(), "target": self.target}
+
+    def law_gain(self) -> float:
+        """The gain the law is built with: 1 under the adaptive gain, which scales its twist
+        (every law's twist is linear in its gain), else ``gain``."""
+        return 1.0 if self.adaptive_gain is not None else self.gain
+
     def resolved_estimator(self) -> str:
-        """The estimator actually used: "auto" resolved for the method."""
-        if self.estimator == "auto":
-            estimators = METHODS[self.method].estimators
-            return estimators[0] if estimators else "none"
-        return self.estimator
+        """The estimator actually used: "auto" resolved for the method (for a law from
+        outside the package, the first built-in estimator that gives what it reads)."""
+        if self.estimator != "auto":
+            return self.estimator
+        estimators = estimators_of(self.method, self.law_arguments())
+        return estimators[0] if estimators else "none"
 
     def infinite_image_plane(self) -> bool:
         """Whether leaving the finite image is allowed to continue the run."""
@@ -193,10 +152,14 @@ class Scenario:
             self.calibration.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
-        allowed = METHODS[self.method].estimators or ("none",)
-        if self.estimator != "auto" and self.estimator not in allowed:
-            raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method}; "
-                              f"choose one of: auto, {', '.join(allowed)}")
+        external_estimator = plugins.is_external(self.estimator, plugins.ESTIMATOR_GROUP)
+        if external_estimator:  # what it gives is checked where the loop is built
+            plugins.load(self.estimator, plugins.ESTIMATOR_GROUP)
+        elif self.method in METHODS:
+            allowed = METHODS[self.method].estimators or ("none",)
+            if self.estimator != "auto" and self.estimator not in allowed:
+                raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method};"
+                                  f" choose one of: auto, {', '.join(allowed)}")
         if self.ibvs_depth not in DEPTH_MODES:
             raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
                               + ", ".join(DEPTH_MODES))
@@ -227,15 +190,23 @@ class Scenario:
         X_OD = fixed_pose(self.X_OD, "X_OD")
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
-        try:
-            check_target_for(self.resolved_estimator(), self.target)
-        except ValueError as error:
-            raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
+        if not external_estimator:
+            try:
+                check_target_for(self.resolved_estimator(), self.target)
+            except ValueError as error:
+                raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
         if self.arm is not None:  # its fields (the model and its reach: where it is built)
             try:
                 self.arm.validate()
             except ValueError as error:
                 raise ConfigError(str(error)) from None
+        if self.saturation is not None:
+            self.saturation.validate()
+        if self.adaptive_gain is not None:
+            self.adaptive_gain.validate()
+            if self.adaptive_gain.gain_at_zero > MAX_GAIN:
+                raise ConfigError(f"adaptive_gain.gain_at_zero must be at most {MAX_GAIN:g} "
+                                  f"1/s, got {self.adaptive_gain.gain_at_zero:g}")
         self._check_cost()
 
     def _check_cost(self) -> None:

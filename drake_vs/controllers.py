@@ -26,11 +26,11 @@ from drake_vs.projection import points_in_camera, project
 
 
 def _pbvs(scenario: Scenario) -> LeafSystem:
-    return PbvsController(X_OD=scenario.goal_pose(), gain=scenario.gain)
+    return PbvsController(X_OD=scenario.goal_pose(), gain=scenario.law_gain())
 
 
 def _shortest_path(scenario: Scenario) -> LeafSystem:
-    return ShortestPathController(X_OD=scenario.goal_pose(), gain=scenario.gain)
+    return ShortestPathController(X_OD=scenario.goal_pose(), gain=scenario.law_gain())
 
 
 def goal_distance_estimate(scenario: Scenario) -> float:
@@ -48,7 +48,7 @@ def goal_image_px(scenario: Scenario) -> np.ndarray:
 
 
 def _hybrid(scenario: Scenario) -> LeafSystem:
-    return HybridController(X_OD=scenario.goal_pose(), gain=scenario.gain,
+    return HybridController(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
                             target=scenario.target,
                             goal_distance_estimate_m=goal_distance_estimate(scenario))
 
@@ -57,7 +57,7 @@ def _image_based(controller: type, **options: str) -> Callable[[Scenario], LeafS
     # The law normalises pixels with the assumed intrinsics, and its goal image is the one
     # the true camera took at the goal (teaching by showing).
     def make(scenario: Scenario) -> LeafSystem:
-        return controller(X_OD=scenario.goal_pose(), gain=scenario.gain,
+        return controller(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
                           camera=scenario.assumed_camera(), target=scenario.target,
                           desired_image_points_px=goal_image_px(scenario),
                           **{name: getattr(scenario, field) for name, field in options.items()})
@@ -65,7 +65,7 @@ def _image_based(controller: type, **options: str) -> Callable[[Scenario], LeafS
 
 
 def _two_and_half_d(scenario: Scenario) -> LeafSystem:
-    return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.gain,
+    return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
                                  target=scenario.target,
                                  goal_distance_estimate_m=goal_distance_estimate(scenario))
 

@@ -20,8 +20,10 @@ from pydrake.systems.primitives import (
     ZeroOrderHold,
 )
 
+from drake_vs import plugins
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
+from drake_vs.command_shaping import add_command_stages
 from drake_vs.config import Scenario
 from drake_vs.controllers import CONTROLLERS, goal_image_px
 from drake_vs.errors import ConfigError
@@ -99,10 +101,19 @@ class ServoLoop:
 
 
 def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem | None, str]:
-    """The scenario's estimator (None for "none") and the name of the input port it reads."""
+    """The scenario's estimator (None for "none") and the name of the input port it reads.
+
+    Raises:
+        ConfigError: for an estimator from outside the package that cannot be made
+            (drake_vs.plugins).
+    """
     name = scenario.resolved_estimator()
     if name == "none":
         return None, ""
+    if plugins.is_external(name, plugins.ESTIMATOR_GROUP):
+        return plugins.make_estimator(
+            name, camera=scenario.assumed_camera(), target=scenario.target,
+            X_OD=scenario.goal_pose(), desired_image_points_px=s_star), "image_points"
     if name == "true":
         return TruePoseEstimator(X_WO=X_WO), "X_WC"
     if name == "fiore":
@@ -128,6 +139,8 @@ def make_controller(scenario: Scenario) -> LeafSystem:
     Raises:
         ConfigError: when the law cannot serve the scenario's target or goal.
     """
+    if scenario.method not in CONTROLLERS:
+        return plugins.make_law(scenario.method, **scenario.law_arguments())
     try:
         return CONTROLLERS[scenario.method](scenario)
     except ValueError as error:
@@ -149,7 +162,9 @@ def arm_placement_for(scenario: Scenario) -> ArmPlacement:
 def check_buildable(scenario: Scenario) -> None:
     """Raise ConfigError if a loop cannot be built for the scenario (the checks that
     ``make_diagram`` makes, without building it)."""
-    make_controller(scenario)
+    controller = make_controller(scenario)
+    plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
+                           make_estimator(scenario, goal_image_px(scenario))[0])
     if scenario.arm is not None:
         arm_placement_for(scenario)
 
@@ -225,22 +240,29 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         sources[name] = port
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)
+    plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
+                           estimator_system)
     estimator = None
     if estimator_system is not None:
         estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
         builder.Connect(X_WC if estimator_input == "X_WC" else image_points,
                         estimator.GetInputPort(estimator_input))
-        sources[estimator.get_output_port().get_name()] = estimator.get_output_port()
+        given = plugins.estimate_of(estimator)
+        sources[given] = estimator.GetOutputPort(given)
     # Each controller input is fed by name: X_CO or homography from the estimator,
     # image_points and depths from the camera.
     for i in range(controller.num_input_ports()):
         port = controller.get_input_port(i)
         builder.Connect(sources[port.get_name()], port)
-    builder.Connect(controller.GetOutputPort("V_C"), kinematics.GetInputPort("V_C"))
+    # The twist that drives the camera: the law's, through the adaptive gain and the
+    # saturation when the scenario asks for them (docs/own-law.md).
+    V_C = add_command_stages(builder, controller, saturation=scenario.saturation,
+                             adaptive_gain=scenario.adaptive_gain)
+    builder.Connect(V_C, kinematics.GetInputPort("V_C"))
 
     loggers = {}
     logged = [("state", camera_state),
-              ("image_points", image_points), ("V_C", controller.GetOutputPort("V_C"))]
+              ("image_points", image_points), ("V_C", V_C)]
     if arm is not None:
         logged += [(name, kinematics.GetOutputPort(name))
                    for name in ("joint_positions", "joint_velocities")]
@@ -252,7 +274,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder.ExportOutput(X_WC, "X_WC")
     builder.ExportOutput(image_points, "image_points")
     builder.ExportOutput(sources["depths"], "depths")
-    builder.ExportOutput(controller.GetOutputPort("V_C"), "V_C")
+    builder.ExportOutput(V_C, "V_C")
     diagram = builder.Build()
     diagram.set_name(f"servo_loop[{scenario.method}, {scenario.resolved_estimator()}"
                      + ("]" if arm is None else f", arm {scenario.arm.mapping}]"))

@@ -1,9 +1,11 @@
 """The control laws a run can use, by their command-line names (docs/laws/index.md): what each
 is and which pose estimators serve it. How each law's system is made from a Scenario is
-``drake_vs.controllers``."""
+``drake_vs.controllers``; a law from outside the package (``package.module:Name`` or an
+installed short name) is ``drake_vs.plugins``'s."""
 
 import dataclasses as dc
 
+from drake_vs import plugins
 from drake_vs.errors import ConfigError
 
 
@@ -16,15 +18,33 @@ class MethodSpec:
     estimators: tuple[str, ...]
 
 
+def law_names() -> list[str]:
+    """Every law by name: the built-in ones, then those installed packages offer."""
+    return list(METHODS) + [n for n in plugins.installed(plugins.LAW_GROUP) if n not in METHODS]
+
+
+def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
+    """The built-in estimators that serve a law, its default first (none for a law that
+    reads no estimate); ``law_arguments`` make a law from outside the package, once, to see
+    what it reads (``Scenario.law_arguments``)."""
+    if method in METHODS:
+        return METHODS[method].estimators
+    return plugins.BUILT_IN_ESTIMATORS.get(plugins.law_reads(method, law_arguments), ())
+
+
 def check_methods(names) -> None:
-    """Raise ConfigError unless every name is a law of METHODS (and there is one)."""
+    """Raise ConfigError unless every name is a law (and there is one): built-in, installed,
+    or a ``package.module:Name`` that imports."""
     names = list(names)
     if not names:
         raise ConfigError("methods: name at least one law")
     for name in names:
-        if name not in METHODS:
+        if name in METHODS:
+            continue
+        if not plugins.is_external(name, plugins.LAW_GROUP):
             raise ConfigError(f"unknown method {name!r}; choose one of: "
-                              + ", ".join(METHODS))
+                              + ", ".join(law_names()) + ", or package.module:Name")
+        plugins.load(name, plugins.LAW_GROUP)
 
 
 METHODS: dict[str, MethodSpec] = {

@@ -3,11 +3,14 @@
 Every figure, report and replay names and colours a law from ``LAWS``: its name as the
 reports print it, its colour (matplotlib's Tableau palette, as hex, so the Meshcat replay
 shows the same colour as the figures) and its line marker. A law outside the table (one
-named by ``package.module:Name``) is shown under its method string, in black, with a dot.
+named by ``package.module:Name``, or installed under a short name) is shown under its method
+string, in a colour and marker of its own: the ones its name hashes to among those no
+built-in law uses, the same in every figure and on every machine.
 """
 
 import dataclasses as dc
 import io
+import zlib
 from pathlib import Path
 
 import matplotlib
@@ -37,8 +40,15 @@ LAWS = {
     "2.5d": LawStyle("2.5-D", "#8c564b", "D"),  # tab:brown
     "partitioned": LawStyle("partitioned", "#7f7f7f", "P"),  # tab:gray
 }
-OTHER_LAW_COLOUR = "#000000"
-OTHER_LAW_MARKER = "."
+# For laws outside LAWS: matplotlib's Tableau colours that LAWS leaves free, then darker
+# tones, and markers that LAWS does not use.
+OTHER_LAW_COLOURS = ("#e377c2", "#bcbd22", "#17becf", "#000000", "#393b79", "#637939",
+                     "#8c6d31", "#843c39", "#7b4173")
+OTHER_LAW_MARKERS = ("*", "h", "p", "X", "d", "<", ">")
+
+
+def _other(method: str, choices: tuple[str, ...]) -> str:
+    return choices[zlib.crc32(method.encode()) % len(choices)]
 
 # matplotlib settings for every figure written: SVG element ids from a fixed salt, so the
 # same figure is the same bytes on every run.
@@ -52,12 +62,12 @@ def law_name(method: str) -> str:
 
 def law_colour(method: str) -> str:
     """The law's colour, "#rrggbb"."""
-    return LAWS[method].colour if method in LAWS else OTHER_LAW_COLOUR
+    return LAWS[method].colour if method in LAWS else _other(method, OTHER_LAW_COLOURS)
 
 
 def law_marker(method: str) -> str:
     """The law's marker in the sweep figures."""
-    return LAWS[method].marker if method in LAWS else OTHER_LAW_MARKER
+    return LAWS[method].marker if method in LAWS else _other(method, OTHER_LAW_MARKERS)
 
 
 def law_rgb(method: str) -> tuple[float, float, float]:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from drake_vs.config import Scenario
 from drake_vs.config_types import check_fields
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, estimators_of
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.executors import Executor, run_specs
 from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses
@@ -71,7 +71,7 @@ class DomainStudy:
         return sample_poses(self.sampling, self.scenario, "domain.sampling")
 
     def estimator_for(self, method: str) -> str:
-        if self.oracle_pose and "true" in METHODS[method].estimators:
+        if self.oracle_pose and "true" in estimators_of(method, self.scenario.law_arguments()):
             return "true"
         return self.scenario.estimator
 

@@ -11,6 +11,7 @@ with a progress bar (tqdm: count, rate, time left; quiet when stderr is not a te
 
 import dataclasses as dc
 import os
+import socket
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -22,6 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from drake_vs.diagram import check_buildable
+from drake_vs.errors import ConfigError
 from drake_vs.simulate import run
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import RunStore, code_fingerprint, run_key
@@ -53,7 +55,11 @@ def run_batch(jobs: list[Job]) -> list[Result]:
     """Run each job in this process, in order; (key, summary, trajectories or None) each."""
     results = []
     for job in jobs:
-        result = run(scenario=job.spec.scenario())
+        try:
+            result = run(scenario=job.spec.scenario())
+        except ConfigError as error:  # e.g. a law from outside the package not importable here
+            raise ConfigError(f"on {socket.gethostname()}, process {os.getpid()}: "
+                              f"{error}") from None
         trajectory = ({name: getattr(result, name) for name in TRAJECTORY_NAMES}
                       if job.trajectory else None)
         results.append((job.key, result.summary(), trajectory))

@@ -18,6 +18,7 @@ from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.math import RigidTransform
 
+from drake_vs import plugins
 from drake_vs.config import Scenario
 
 # The Scenario fields a RunSpec may change; X_DC_initial travels as a 4×4 matrix.
@@ -70,15 +71,20 @@ class RunSpec:
         return dc.replace(copy.deepcopy(parse_setup(self.base)), **changes)
 
     def files_read(self) -> list[str]:
-        """The files the run reads, as its set-up names them: every path field of the
-        Scenario (only ``arm.model_file``; None reads the bundled model, which is part of
-        the package). A per-run field is never a path.
+        """The files the run reads: every path field of the Scenario (only
+        ``arm.model_file``; None reads the bundled model, which is part of the package), and
+        the module that defines a law or an estimator from outside the package.
 
         Raises:
             RuntimeError, ValueError: for a set-up that does not parse.
         """
-        arm = parse_setup(self.base).arm
-        return [arm.model_file] if arm is not None and arm.model_file else []
+        setup, changes = parse_setup(self.base), json.loads(self.changes)
+        arm = setup.arm
+        files = [arm.model_file] if arm is not None and arm.model_file else []
+        method = changes.get("method", setup.method)
+        estimator = changes.get("estimator", setup.estimator)
+        return (files + plugins.source_files(method, plugins.LAW_GROUP)
+                + plugins.source_files(estimator, plugins.ESTIMATOR_GROUP))
 
     def grouping(self) -> tuple[str, str | None, str | None]:
         """What runs share when one built loop can serve them: set-up, law and estimator."""

@@ -9,7 +9,9 @@ from pathlib import Path
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.config import Calibration, Scenario, Sensor
+from drake_vs.camera_realism import Calibration, Sensor
+from drake_vs.command_shaping import AdaptiveGainConfig, VelocityLimits
+from drake_vs.config import Scenario
 from drake_vs.cost import Limits
 from drake_vs.presentation.config_reference import reference_markdown
 from drake_vs.studies.arm import ArmStudy
@@ -26,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[2]
 # can fill, listed by hand (a second account of what the generator walks).
 CLASSES = [Scenario, Sensor, Calibration, PinholeCamera, Target, ArmConfig, Limits, Study,
            TaskSweep, ArmStudy, StudyFile, DomainStudy, PoseSampling, RobustnessStudy,
-           Condition, DaskConfig]
+           Condition, DaskConfig, VelocityLimits, AdaptiveGainConfig]
 
 
 def sections(markdown: str) -> dict[str, dict[str, list[str]]]:
@@ -69,20 +71,20 @@ def test_types_and_defaults_are_the_classes():
 
 
 def test_a_field_added_to_a_copy_of_the_class_appears(tmp_path: Path):
-    source = (ROOT / "drake_vs" / "config.py").read_text(encoding="utf-8")
+    source = (ROOT / "drake_vs" / "camera_realism.py").read_text(encoding="utf-8")
     anchor = "    noise_seed: int = 0\n"
     assert anchor in source
     added = anchor + "    # Frames dropped per second, on average.\n    dropped_fps: float = 0.5\n"
-    path = tmp_path / "config_copy.py"
+    path = tmp_path / "camera_realism_copy.py"
     path.write_text(source.replace(anchor, added, 1), encoding="utf-8")
-    spec = importlib.util.spec_from_file_location("config_copy", path)
+    spec = importlib.util.spec_from_file_location("camera_realism_copy", path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules["config_copy"] = module
+    sys.modules["camera_realism_copy"] = module
     try:
         spec.loader.exec_module(module)
-        copied = sections(reference_markdown([module.Scenario]))
+        copied = sections(reference_markdown([module.Sensor]))
     finally:
-        del sys.modules["config_copy"]
+        del sys.modules["camera_realism_copy"]
     assert copied["Sensor"]["dropped_fps"] == ["number", "0.5",
                                                "Frames dropped per second, on average."]
     assert "dropped_fps" not in REFERENCE["Sensor"]

@@ -32,8 +32,14 @@ def test_every_law_has_one_distinct_name_colour_and_marker():
 def test_a_law_outside_the_table():
     method = "my_package.laws:Spiral"
     assert law_name(method) == method
-    assert (law_colour(method), law_marker(method)) == ("#000000", ".")
-    assert law_rgb(method) == (0.0, 0.0, 0.0)
+    # A colour and a marker of its own: none a built-in law has, the same at every call.
+    assert law_colour(method) not in {law.colour for law in LAWS.values()}
+    assert law_marker(method) not in {law.marker for law in LAWS.values()}
+    assert (law_colour(method), law_marker(method)) == (law_colour("my_package.laws:Spiral"),
+                                                        law_marker("my_package.laws:Spiral"))
+    np.testing.assert_allclose(law_rgb(method), matplotlib.colors.to_rgb(law_colour(method)))
+    # Different laws spread over the free colours.
+    assert len({law_colour(f"package.laws:Law{i}") for i in range(40)}) >= 6
 
 
 def _string_constants(tree: ast.AST) -> set[str]:
@@ -81,7 +87,7 @@ def test_figure_lines_are_named_and_coloured_from_the_table(tmp_path, monkeypatc
     figures.task_figure(rows, "optical-axis-rotation", ["pbvs", "deguchi", "my.law:X"],
                         tmp_path / "fig2")
     assert shown == [[("PBVS", "#1f77b4", "o"), ("Deguchi", "#2ca02c", "^"),
-                      ("my.law:X", "#000000", ".")]]
+                      ("my.law:X", law_colour("my.law:X"), law_marker("my.law:X"))]]
 
 
 def test_save_figure_writes_the_same_bytes_atomically(tmp_path):

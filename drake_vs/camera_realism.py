@@ -1,0 +1,69 @@
+"""How the camera measures and how wrong its assumed intrinsics are: the ``sensor`` and
+``calibration`` fields of a Scenario (docs/camera-realism.md)."""
+
+import dataclasses as dc
+import math
+
+from drake_vs.camera import PinholeCamera
+
+
+@dc.dataclass
+class Sensor:
+    """How the camera measures: continuous and ideal by default (as the paper)."""
+
+    # None: a continuous ideal camera; otherwise images are taken every this many seconds
+    # (a ZeroOrderHold on the image points and depths).
+    frame_period_s: float | None = None
+    # Latency, whole frames between taking an image and its use (a DiscreteTimeDelay).
+    latency_frames: int = 0
+    # Gaussian noise on each pixel coordinate, px (needs a frame period when non-zero).
+    noise_std_px: float = 0.0
+    # Seed of the noise: the same seed gives the same noise.
+    noise_seed: int = 0
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first invalid field."""
+        if self.frame_period_s is not None and not (
+            math.isfinite(self.frame_period_s) and self.frame_period_s > 0
+        ):
+            raise ValueError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
+        if not (math.isfinite(self.noise_std_px) and self.noise_std_px >= 0):
+            raise ValueError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
+        if self.noise_std_px > 0 and self.frame_period_s is None:
+            raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
+                             "once per frame)")
+        if not (isinstance(self.latency_frames, int) and self.latency_frames >= 0):
+            raise ValueError(f"sensor.latency_frames must be a whole number >= 0, got "
+                             f"{self.latency_frames!r}")
+        if self.latency_frames > 0 and self.frame_period_s is None:
+            raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
+        if not 0 <= self.noise_seed < 2**63:
+            raise ValueError(f"sensor.noise_seed must be a whole number >= 0, got "
+                             f"{self.noise_seed!r}")
+
+
+@dc.dataclass
+class Calibration:
+    """How wrong the intrinsics are that the estimators and laws use (the camera that takes
+    the images keeps the true ones)."""
+
+    # The assumed focal length is the true one times this.
+    focal_scale: float = 1.0
+    # The assumed principal point is the true one plus this, px.
+    principal_point_offset_px: list[float] = dc.field(default_factory=lambda: [0.0, 0.0])
+
+    def validate(self) -> None:
+        """Raise ValueError naming the first invalid field."""
+        if not (math.isfinite(self.focal_scale) and self.focal_scale > 0):
+            raise ValueError(f"calibration.focal_scale must be > 0, got {self.focal_scale}")
+        offset = self.principal_point_offset_px
+        if len(offset) != 2 or not all(math.isfinite(v) for v in offset):
+            raise ValueError("calibration.principal_point_offset_px needs 2 finite values")
+
+    def assumed(self, camera: PinholeCamera) -> PinholeCamera:
+        """The intrinsics the estimators and laws believe in."""
+        return dc.replace(
+            camera, focal_px=camera.focal_px * self.focal_scale,
+            principal_point_px=[c + o for c, o in zip(camera.principal_point_px,
+                                                      self.principal_point_offset_px,
+                                                      strict=True)])

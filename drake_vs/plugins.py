@@ -1,0 +1,210 @@
+"""Laws and estimators from outside the package (docs/own-law.md).
+
+A law is named either ``package.module:Name`` or by a short name that an installed package
+registers in the entry-point group ``drake_vs.laws`` (estimators: ``drake_vs.estimators``).
+``Name`` is a ``LeafSystem`` class or a factory of one; it is called with those of its
+keyword arguments that it accepts (a law: ``X_OD``, ``gain``, ``camera``, ``target``; an
+estimator: ``camera``, ``target``, ``X_OD``, ``desired_image_points_px``). A law's output is
+``V_C`` (and, optionally, its task error ``error``); its inputs, connected by name, are any
+of ``X_CO``, ``homography``, ``image_points`` and ``depths``. An estimator's input is
+``image_points``; its output is ``X_CO`` or ``homography``.
+"""
+
+import importlib
+import importlib.metadata
+import inspect
+import re
+from collections.abc import Callable
+from functools import cache
+from pathlib import Path
+
+from pydrake.systems.framework import LeafSystem, PortDataType
+
+from drake_vs.errors import ConfigError
+
+LAW_GROUP = "drake_vs.laws"
+ESTIMATOR_GROUP = "drake_vs.estimators"
+# The inputs a law may read, and the outputs an estimator may give.
+LAW_INPUTS = ("X_CO", "homography", "image_points", "depths")
+ESTIMATES = ("X_CO", "homography")
+# The built-in estimators that give each estimate.
+BUILT_IN_ESTIMATORS = {"X_CO": ("fiore", "true"), "homography": ("homography",)}
+_PATH = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
+
+
+def is_path(name: str) -> bool:
+    """Whether ``name`` has the form of ``package.module:Name``."""
+    return isinstance(name, str) and ":" in name
+
+
+@cache
+def installed(group: str) -> dict[str, importlib.metadata.EntryPoint]:
+    """The entry points of ``group`` that installed packages offer, by name."""
+    return {point.name: point for point in importlib.metadata.entry_points(group=group)}
+
+
+def is_external(name: str, group: str) -> bool:
+    """Whether ``name`` is a path or a name registered in ``group``."""
+    return is_path(name) or (isinstance(name, str) and name in installed(group))
+
+
+def _what(group: str) -> str:
+    return "law" if group == LAW_GROUP else "estimator"
+
+
+@cache
+def load(name: str, group: str) -> object:
+    """The object that ``name`` (a path, or an installed short name) names.
+
+    Raises:
+        ConfigError: one line naming the law or estimator and the problem.
+    """
+    what = _what(group)
+    if not is_path(name):
+        try:
+            return installed(group)[name].load()
+        except Exception as error:  # an installed package that fails to import
+            raise ConfigError(f"{what} {name!r} (entry point {installed(group)[name].value}): "
+                              f"cannot load it: {type(error).__name__}: {error}") from None
+    if not _PATH.match(name):
+        raise ConfigError(f"{what} {name!r}: not of the form package.module:Name")
+    module_name, _, attribute = name.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except Exception as error:  # ImportError, or the module's own error as it runs
+        raise ConfigError(f"{what} {name!r}: cannot import {module_name}: "
+                          f"{type(error).__name__}: {error}") from None
+    target = module
+    for part in attribute.split("."):
+        if not hasattr(target, part):
+            raise ConfigError(f"{what} {name!r}: {module_name} has no {attribute!r}")
+        target = getattr(target, part)
+    return target
+
+
+def source_files(name: str, group: str) -> list[str]:
+    """The file of the module that defines an external law or estimator (a run's cache key
+    covers its content); none for a built-in one."""
+    if not is_external(name, group):
+        return []
+    try:
+        path = inspect.getsourcefile(inspect.getmodule(load(name, group)))
+    except (ConfigError, TypeError):
+        return []
+    return [str(Path(path).resolve())] if path else []
+
+
+def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSystem:
+    """``factory`` called with those of ``arguments`` that it accepts."""
+    if not callable(factory):
+        raise ConfigError(f"{what} {name!r}: {type(factory).__name__} is not a LeafSystem "
+                          "class or a factory of one")
+    try:
+        parameters = inspect.signature(factory).parameters.values()
+    except (TypeError, ValueError):
+        parameters = []
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters):
+        chosen = arguments
+    else:
+        accepted = {p.name for p in parameters if p.kind in (
+            inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)}
+        chosen = {key: value for key, value in arguments.items() if key in accepted}
+    try:
+        system = factory(**chosen)
+    except Exception as error:
+        raise ConfigError(f"{what} {name!r}: making it failed: {type(error).__name__}: "
+                          f"{error}") from None
+    if not isinstance(system, LeafSystem):
+        raise ConfigError(f"{what} {name!r}: gave a {type(system).__name__}, not a "
+                          "LeafSystem (a class or a factory of one)")
+    return system
+
+
+def _ports(system: LeafSystem, inputs: bool) -> dict[str, object]:
+    count = system.num_input_ports() if inputs else system.num_output_ports()
+    get = system.get_input_port if inputs else system.get_output_port
+    return {get(i).get_name(): get(i) for i in range(count)}
+
+
+def make_law(name: str, **arguments) -> LeafSystem:
+    """An external law's system, its ports checked.
+
+    Raises:
+        ConfigError: for a name that does not load, an object that is not a LeafSystem or a
+            factory of one, a missing or wrong ``V_C`` output, or an input the builder
+            cannot feed.
+    """
+    system = _call(load(name, LAW_GROUP), name, "law", arguments)
+    outputs = _ports(system, inputs=False)
+    V_C = outputs.get("V_C")
+    if V_C is None:
+        raise ConfigError(f"law {name!r}: has no output port 'V_C' (it has: "
+                          f"{', '.join(outputs) or 'none'})")
+    if V_C.get_data_type() != PortDataType.kVectorValued or V_C.size() != 6:
+        raise ConfigError(f"law {name!r}: its output 'V_C' must be a vector of 6")
+    unknown = [port for port in _ports(system, inputs=True) if port not in LAW_INPUTS]
+    if unknown:
+        raise ConfigError(f"law {name!r}: input port {unknown[0]!r} is none the builder "
+                          f"can feed; a law's inputs are any of: {', '.join(LAW_INPUTS)}")
+    estimates = [port for port in _ports(system, inputs=True) if port in ESTIMATES]
+    if len(estimates) > 1:
+        raise ConfigError(f"law {name!r}: reads both X_CO and homography; one estimator "
+                          "gives one of them")
+    return system
+
+
+def make_estimator(name: str, **arguments) -> LeafSystem:
+    """An external estimator's system, its ports checked.
+
+    Raises:
+        ConfigError: as ``make_law``, for an estimator (input ``image_points``, output
+            ``X_CO`` or ``homography``).
+    """
+    system = _call(load(name, ESTIMATOR_GROUP), name, "estimator", arguments)
+    if list(_ports(system, inputs=True)) != ["image_points"]:
+        raise ConfigError(f"estimator {name!r}: must have the one input port 'image_points' "
+                          f"(it has: {', '.join(_ports(system, inputs=True)) or 'none'})")
+    if estimate_of(system) is None:
+        raise ConfigError(f"estimator {name!r}: must have an output port 'X_CO' or "
+                          "'homography'")
+    return system
+
+
+def estimate_of(system: LeafSystem) -> str | None:
+    """Which estimate a system gives (X_CO or homography), or None."""
+    found = [port for port in _ports(system, inputs=False) if port in ESTIMATES]
+    return found[0] if found else None
+
+
+def law_estimate(system: LeafSystem) -> str | None:
+    """Which estimate a law reads (X_CO or homography), or None for one that needs none."""
+    found = [port for port in _ports(system, inputs=True) if port in ESTIMATES]
+    return found[0] if found else None
+
+
+def check_estimate(law: str, estimator_name: str, controller: LeafSystem,
+                   estimator: LeafSystem | None) -> None:
+    """Raise ConfigError unless the estimator gives what the law reads (X_CO, homography or
+    nothing)."""
+    needed = law_estimate(controller)
+    given = None if estimator is None else estimate_of(estimator)
+    if needed != given:
+        what = f"reads {needed}" if needed else "reads no estimate"
+        raise ConfigError(f"law {law!r} {what}; estimator {estimator_name!r} gives "
+                          f"{given or 'none'}: choose one that gives {needed or 'none'}")
+
+
+_LAW_READS: dict[str, str | None] = {}
+
+
+def law_reads(name: str, arguments: dict) -> str | None:
+    """The estimate an external law reads (X_CO, homography or None), from its system made
+    once with ``arguments`` (a law's ports must not depend on its arguments)."""
+    if name not in _LAW_READS:
+        _LAW_READS[name] = law_estimate(make_law(name, **arguments))
+    return _LAW_READS[name]
+
+
+def input_names(system: LeafSystem) -> list[str]:
+    """A system's input port names."""
+    return list(_ports(system, inputs=True))
