@@ -99,10 +99,10 @@ class Scenario:
     # is refused before it runs (drake_vs.cost).
     limits: Limits = dc.field(default_factory=Limits)
     # Speed limits on the law's twist, which scale the whole twist to keep its direction
-    # (docs/own-law.md); null: none.
+    # (docs/command-shaping.md); null: none.
     saturation: VelocityLimits | None = None
     # ViSP's adaptive gain λ(‖e‖) in place of the constant gain, e the law's error
-    # (docs/own-law.md); null: the constant gain.
+    # (docs/command-shaping.md); null: the constant gain.
     adaptive_gain: AdaptiveGainConfig | None = None
 
     def goal_pose(self) -> RigidTransform:

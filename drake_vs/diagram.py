@@ -255,7 +255,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         port = controller.get_input_port(i)
         builder.Connect(sources[port.get_name()], port)
     # The twist that drives the camera: the law's, through the adaptive gain and the
-    # saturation when the scenario asks for them (docs/own-law.md).
+    # saturation when the scenario asks for them (docs/command-shaping.md).
     V_C = add_command_stages(builder, controller, saturation=scenario.saturation,
                              adaptive_gain=scenario.adaptive_gain)
     builder.Connect(V_C, kinematics.GetInputPort("V_C"))
