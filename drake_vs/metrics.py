@@ -22,6 +22,7 @@ TERMINATIONS = (
     "diverged",
     "joint_limit",  # the arm crossed a joint limit (the camera on an arm)
     "unreachable",  # the arm cannot reach the initial camera pose: nothing was simulated
+    "law_error",  # the law (one from outside the package, say) raised an exception
 )
 
 

@@ -13,6 +13,7 @@ from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop
 from drake_vs.geometry import DegenerateGeometryError, rotation_from_quaternion
 from drake_vs.projection import project
+from drake_vs.trial_stages import law_error
 
 
 def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
@@ -119,6 +120,8 @@ class Termination:
             return error.reason, f"{error} at t = {t:.4g} s"
         except np.linalg.LinAlgError as error:
             return "singular", f"linear algebra failed: {error} at t = {t:.4g} s"
+        except Exception as error:  # a law's own failure: the run ends with it stated
+            return "law_error", f"{law_error(error)} at t = {t:.4g} s"
         if not np.all(np.isfinite(rate)):
             return "diverged", f"the law's command is not finite at t = {t:.4g} s"
         return None

@@ -36,6 +36,12 @@ class StageFault:
         return self.error.reason
 
 
+def law_error(error: Exception) -> DegenerateGeometryError:
+    """An exception that a law raised, as the reason ``law_error`` that ends a run."""
+    return DegenerateGeometryError(f"the law raised {type(error).__name__}: {error}",
+                                   reason="law_error")
+
+
 class TrialStages:
     """The last degeneracy met by the derivative evaluations since the last accepted step."""
 
@@ -72,6 +78,8 @@ class TrialStages:
         except np.linalg.LinAlgError as error:  # e.g. an SVD of a non-finite trial state
             fault = StageFault(DegenerateGeometryError(
                 f"linear algebra failed: {error}", reason="singular"), context.get_time())
+        except Exception as error:  # a law's own failure (one from outside the package, say)
+            fault = StageFault(law_error(error), context.get_time())
         if self._at_accepted_state(context):
             raise fault.error
         # A non-finite trial state follows from an earlier stage's fault: keep that one.

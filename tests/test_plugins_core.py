@@ -3,6 +3,7 @@ arguments a factory gets, short names from entry points, the estimate a law need
 cache key that covers a law's own code."""
 
 import importlib.metadata
+import math
 import sys
 import textwrap
 
@@ -17,6 +18,11 @@ from drake_vs.studies.specs import RunSpec, setup_text
 from drake_vs.studies.store import code_fingerprint, run_key
 
 MODULE = textwrap.dedent('''
+    import numpy as np
+    from pydrake.common.value import AbstractValue
+    from pydrake.math import RigidTransform
+    from pydrake.systems.framework import LeafSystem
+
     from drake_vs.control.pbvs import PbvsController
     from drake_vs.estimation import TruePoseEstimator
 
@@ -32,6 +38,22 @@ MODULE = textwrap.dedent('''
 
     def pose_from_the_world():
         return TruePoseEstimator()
+
+    class FailsNearTheGoal(LeafSystem):
+        """v = λ p_CD (no rotation), raising ValueError within 0.5 m of the goal."""
+
+        def __init__(self, *, X_OD, gain):
+            super().__init__()
+            self._X_OD, self._gain = X_OD, gain
+            self._X_CO = self.DeclareAbstractInputPort(
+                "X_CO", AbstractValue.Make(RigidTransform()))
+            self.DeclareVectorOutputPort("V_C", 6, self._calc)
+
+        def _calc(self, context, output):
+            p_CD = (self._X_CO.Eval(context) @ self._X_OD).translation()
+            if np.linalg.norm(p_CD) < 0.5:
+                raise ValueError("my law gave up")
+            output.SetFromVector(np.r_[self._gain * p_CD, 0.0, 0.0, 0.0])
 ''')
 
 
@@ -81,6 +103,16 @@ def test_an_estimator_that_gives_what_the_law_reads(laws_module):
                                           "homography"):
         check_buildable(scenario_with(method="outside_laws:scaled_pbvs",
                                       estimator="homography"))
+
+
+def test_a_law_that_raises_mid_run_ends_it_with_law_error(laws_module):
+    # The camera backs off 1 m along its axis and comes back as e^{−t}: it is 0.5 m from
+    # the goal at t = ln 2, where the law raises; the run ends there, stating why.
+    result = run(scenario=scenario_with(method="outside_laws:FailsNearTheGoal",
+                                        task="optical-axis-translation", amount=-1.0))
+    assert result.metrics.termination == "law_error"
+    assert result.termination_message.startswith("the law raised ValueError: my law gave up")
+    assert result.t[-1] == pytest.approx(math.log(2.0), abs=1e-5)
 
 
 def test_a_short_name_from_an_entry_point(laws_module, monkeypatch):
