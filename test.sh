@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set up and run every test, from nothing: for each supported Python found on this machine
 # (python3, and python3.12 where it exists, which gets the newest Drake), make a virtual
-# environment, install drake-vs with its test and docs extras, lint with ruff and run pytest;
+# environment, install drake-vs with its test and docs extras and the example package of a law
+# from outside drake-vs (examples/drake_vs_example, which the tests and docs use), lint with
+# ruff and run pytest;
 # then build the documentation, strict (a warning, a broken reference or a page outside the
 # table of contents fails), into docs/_build/html.
 set -euo pipefail
@@ -21,8 +23,9 @@ run_tests() {  # $1: interpreter, $2: virtual environment folder
   [ -x "$2/bin/python" ] || "$1" -m venv "$2"
   "$2/bin/python" -m pip install --quiet --disable-pip-version-check --upgrade pip
   "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e ".[test,docs]"
+  "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e examples/drake_vs_example
   "$2/bin/python" -m pip show drake | grep -i '^version' | sed 's/^/drake /'
-  "$2/bin/ruff" check drake_vs tests experiments benchmarks
+  "$2/bin/ruff" check drake_vs tests experiments benchmarks examples
   "$2/bin/python" -m pytest -q
 }
 

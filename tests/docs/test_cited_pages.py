@@ -1,5 +1,5 @@
-"""Every docs page that the code, the README, the experiments or the tests cite exists, with
-the section it names; every module of the package is in the API reference."""
+"""Every docs page that the code, the README, the experiments, the examples or the tests cite
+exists, with the section it names; every module of the package is in the API reference."""
 
 import pkgutil
 import re
@@ -26,8 +26,9 @@ def headings(page: Path) -> set[str]:
 
 def cited_pages() -> dict[str, set[str]]:
     """Cited page → the files that cite it (with the anchor, where one is given)."""
-    folders = ("drake_vs", "experiments", "benchmarks", "tests")
+    folders = ("drake_vs", "experiments", "benchmarks", "tests", "examples")
     files = [ROOT / "README.md"] + [p for f in folders for p in (ROOT / f).rglob("*.py")]
+    files += sorted((ROOT / "examples").rglob("README.md"))
     cited: dict[str, set[str]] = {}
     for path in files:
         for page, anchor in CITED.findall(path.read_text(encoding="utf-8")):

@@ -1,6 +1,6 @@
 """Nothing that users see cites the project's internal specification ("SPEC"): the package,
-the README, the experiments and benchmarks, the docs, every help text and the generated
-reports cite the project's docs (docs/) or the paper instead."""
+the README, the experiments, benchmarks and examples, the docs, every help text and the
+generated reports cite the project's docs (docs/) or the paper instead."""
 
 import argparse
 import re
@@ -25,10 +25,11 @@ CITATION = re.compile(r"(?<![A-Za-z_])SPEC(?![A-Za-z_])")
 
 def user_files() -> list[Path]:
     files = [ROOT / "README.md"]
-    for folder in ("drake_vs", "experiments", "benchmarks", "docs"):
+    for folder in ("drake_vs", "experiments", "benchmarks", "docs", "examples"):
         files += [p for p in (ROOT / folder).rglob("*") if p.is_file()
                   and p.suffix in {".py", ".md", ".yaml", ".txt", ".toml"}
-                  and not {"_build", "_generated", "__pycache__"} & set(p.parts)]
+                  and not {"_build", "_generated", "__pycache__"} & set(p.parts)
+                  and not any(part.endswith(".egg-info") for part in p.parts)]
     return files
 
 

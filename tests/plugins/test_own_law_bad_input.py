@@ -1,0 +1,148 @@
+"""A law or estimator from outside the package that is wrong: one line naming it and the
+problem (exit status 2 through the command line), before anything runs; a law that becomes
+undefined, non-finite or fails during a run ends it with a stated termination
+(docs/own-law.md)."""
+
+import math
+
+import pytest
+from support.bad_laws import FAILS_BELOW_RAD
+from support.own_law import ESTIMATOR, LAW, drake_vs, run_json
+
+from drake_vs import ConfigError
+from drake_vs.config import scenario_with
+from drake_vs.diagram import check_buildable
+from drake_vs.studies.benchmark import load_study
+from drake_vs.studies.dask_cluster import DaskConfig
+from drake_vs.studies.domain import DomainStudy, run_domain_study
+from drake_vs.studies.executors import ProcessPool
+from drake_vs.studies.sampling import PoseSampling
+
+ROTATION = ("--task", "optical-axis-rotation", "--amount", "90")
+
+# A law named wrongly, or naming no law: (name, what the error says after the law's name).
+BAD_LAWS = [
+    ("support.no_such_module:Law",
+     "cannot import support.no_such_module: ModuleNotFoundError: No module named "
+     "'support.no_such_module'"),
+    ("no_such_package.laws:Law", "cannot import no_such_package.laws: ModuleNotFoundError"),
+    ("support.bad_laws:NoSuchLaw", "support.bad_laws has no 'NoSuchLaw'"),
+    ("support.bad_laws:", "not of the form package.module:Name"),
+    ("support.bad_laws:NOT_A_LAW", "int is not a LeafSystem class or a factory of one"),
+    ("support.bad_laws:returns_a_number", "gave a float, not a LeafSystem"),
+    ("support.bad_laws:raises", "making it failed: RuntimeError: this law cannot be made"),
+    ("support.bad_laws:NoTwist", "has no output port 'V_C' (it has: twist)"),
+    ("support.bad_laws:ShortTwist", "its output 'V_C' must be a vector of 6"),
+    ("support.bad_laws:UnknownInput", "input port 'wrench' is none the builder can feed"),
+]
+
+
+def _one_line_naming(message: str, name: str, problem: str) -> None:
+    assert "\n" not in message.strip(), message
+    assert f"law {name!r}" in message, message
+    assert problem in message, message
+
+
+@pytest.mark.parametrize(("name", "problem"), BAD_LAWS, ids=[n for n, _ in BAD_LAWS])
+def test_a_bad_law_on_the_command_line_is_one_line_and_status_2(capsys, name, problem):
+    status, out, err = drake_vs(capsys, "run", "--method", name, *ROTATION)
+    assert status == 2
+    assert out == ""
+    assert err.startswith("drake-vs: error: ")
+    _one_line_naming(err, name, problem)
+
+
+@pytest.mark.parametrize(("name", "problem"), BAD_LAWS, ids=[n for n, _ in BAD_LAWS])
+@pytest.mark.parametrize("estimator", ["auto", "fiore"])
+def test_a_bad_law_is_a_config_error_before_a_run(name, problem, estimator):
+    scenario = scenario_with(method=name, task="optical-axis-rotation", amount=90.0,
+                             estimator=estimator)
+    with pytest.raises(ConfigError) as error:
+        scenario.validate()
+        check_buildable(scenario)  # what a study checks of every loop before any runs
+    _one_line_naming(str(error.value), name, problem)
+
+
+@pytest.mark.parametrize(("name", "problem"), BAD_LAWS, ids=[n for n, _ in BAD_LAWS])
+def test_a_study_with_a_bad_law_fails_validation(tmp_path, name, problem):
+    with pytest.raises(ConfigError) as error:
+        load_study(data=[f"{{methods: [pbvs, {name!r}], paper_methods: [pbvs], arm: null}}"])
+    _one_line_naming(str(error.value), name, problem)
+    study = DomainStudy(methods=["pbvs", name], sampling=PoseSampling(poses=2, seed=3))
+    with pytest.raises(ConfigError) as error:
+        run_domain_study(study, results_dir=tmp_path, dask=DaskConfig(),
+                         executor=ProcessPool(1))
+    _one_line_naming(str(error.value), name, problem)
+    assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").iterdir())
+
+
+def test_a_study_with_a_bad_law_and_a_named_estimator_fails_validation():
+    with pytest.raises(ConfigError, match="has no output port 'V_C'"):
+        load_study(data=["{methods: [pbvs, 'support.bad_laws:NoTwist'], paper_methods: [pbvs], "
+                         "arm: null, scenario: {estimator: fiore}}"])
+
+
+def test_a_bad_estimator_is_one_line_and_status_2(capsys):
+    name = "support.bad_laws:NOT_A_LAW"
+    status, _, err = drake_vs(capsys, "run", "--method", LAW, "--estimator", name, *ROTATION)
+    assert status == 2
+    assert "\n" not in err.strip()
+    assert f"estimator {name!r}: int is not a LeafSystem class or a factory of one" in err
+
+
+def test_an_estimator_that_gives_what_the_law_does_not_read(capsys):
+    # The hybrid law reads a homography; the example estimator gives X_CO.
+    status, _, err = drake_vs(capsys, "run", "--method", "hybrid", "--estimator", ESTIMATOR,
+                              *ROTATION)
+    assert status == 2
+    assert "\n" not in err.strip()
+    assert (f"law 'hybrid' reads homography; estimator {ESTIMATOR!r} gives X_CO: choose one "
+            "that gives homography") in err
+
+
+def test_a_law_that_becomes_singular_ends_the_run_singular(capsys):
+    # PBVS's rotation angle on a 90° optical-axis rotation is θ(t) = (π/2) e^(−t) (λ = 1/s):
+    # the law, undefined below π/4, ends the run there, at t = ln 2.
+    metrics = run_json(capsys, "--method", "support.bad_laws:SingularNearTheGoal", *ROTATION)
+    assert metrics["termination"] == "singular"
+    assert metrics["termination_message"].startswith("undefined this near the goal at t = ")
+    assert metrics["simulated_time_s"] == pytest.approx(
+        math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
+    assert metrics["time_to_convergence_s"] is None
+
+
+def test_a_law_whose_twist_becomes_non_finite_ends_the_run_diverged(capsys):
+    metrics = run_json(capsys, "--method", "support.bad_laws:NonFiniteNearTheGoal", *ROTATION)
+    assert metrics["termination"] == "diverged"
+    assert metrics["termination_message"].startswith("the law's command is not finite at t = ")
+    assert metrics["simulated_time_s"] == pytest.approx(
+        math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
+    assert metrics["time_to_convergence_s"] is None
+
+
+def test_a_law_that_raises_its_own_exception_ends_the_run_law_error(capsys):
+    metrics = run_json(capsys, "--method", "support.bad_laws:RaisesNearTheGoal", *ROTATION)
+    assert metrics["termination"] == "law_error"
+    assert metrics["termination_message"].startswith(
+        "the law raised KeyError: 'no twist this near the goal' at t = ")
+    assert metrics["simulated_time_s"] == pytest.approx(
+        math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
+
+
+def test_a_law_without_error_under_the_adaptive_gain_is_one_line(capsys):
+    name = "support.bad_laws:NoError"
+    status, _, err = drake_vs(capsys, "run", "--method", name, *ROTATION,
+                              "--set", "{adaptive_gain: {}}")
+    assert status == 2
+    assert "\n" not in err.strip()
+    assert "the adaptive gain needs the law's error" in err
+    # Without the adaptive gain it runs: the error output is optional.
+    assert run_json(capsys, "--method", name, *ROTATION)["termination"] == "converged"
+
+
+def test_a_law_without_error_under_the_adaptive_gain_fails_before_a_study_runs():
+    name = "support.bad_laws:NoError"
+    scenario = scenario_with(method=name, task="optical-axis-rotation", amount=90.0,
+                             adaptive_gain={})
+    with pytest.raises(ConfigError, match=f"law {name!r}: .*the adaptive gain needs"):
+        check_buildable(scenario)

@@ -1,0 +1,105 @@
+"""Laws from outside the package that are wrong in one way each (docs/own-law.md), named in
+the tests as ``support.bad_laws:Name``: objects that are no law, systems without the ports a
+law must have, and laws that become undefined, non-finite or fail part-way through a run."""
+
+import math
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import LeafSystem
+
+from drake_vs.control import PbvsController
+from drake_vs.geometry import DegenerateGeometryError
+
+# Neither a LeafSystem class nor a factory of one.
+NOT_A_LAW = 3
+
+# The angle of the camera's rotation from the goal below which the mid-run laws fail: on a
+# 90° optical-axis rotation under PBVS at λ = 1/s, θ(t) = (π/2) e^(−t) reaches it at t = ln 2.
+FAILS_BELOW_RAD = math.pi / 4
+
+
+def returns_a_number(*, gain: float) -> float:
+    """A factory that gives something other than a system."""
+    return gain
+
+
+def raises(*, X_OD: RigidTransform) -> LeafSystem:
+    """A factory that fails as it makes the law."""
+    raise RuntimeError("this law cannot be made")
+
+
+class NoTwist(LeafSystem):
+    """A system whose output is not named V_C."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+        self.DeclareVectorOutputPort("twist", 6, lambda context, output: None)
+
+
+class ShortTwist(LeafSystem):
+    """A system whose V_C has 3 entries, not 6."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.DeclareVectorOutputPort("V_C", 3, lambda context, output: None)
+
+
+class UnknownInput(LeafSystem):
+    """A law with an input the builder cannot feed."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+        self.DeclareVectorInputPort("wrench", 6)
+        self.DeclareVectorOutputPort("V_C", 6, lambda context, output: None)
+
+
+def _rotation_angle(X_CD: RigidTransform) -> float:
+    return float(np.linalg.norm(X_CD.rotation().ToAngleAxis().angle()))
+
+
+class SingularNearTheGoal(PbvsController):
+    """PBVS, undefined (DegenerateGeometryError, ``singular``) within FAILS_BELOW_RAD of the
+    goal's rotation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            raise DegenerateGeometryError("undefined this near the goal", reason="singular")
+        return super().velocity(X_CO, X_CD)
+
+
+class NonFiniteNearTheGoal(PbvsController):
+    """PBVS, whose twist is NaN within FAILS_BELOW_RAD of the goal's rotation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            return np.full(6, np.nan)
+        return super().velocity(X_CO, X_CD)
+
+
+class RaisesNearTheGoal(PbvsController):
+    """PBVS, which raises an exception of its own within FAILS_BELOW_RAD of the goal's
+    rotation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            raise KeyError("no twist this near the goal")
+        return super().velocity(X_CO, X_CD)
+
+
+class NoError(LeafSystem):
+    """PBVS without an ``error`` output (so not for the adaptive gain)."""
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float) -> None:
+        super().__init__()
+        self._law = PbvsController(X_OD=X_OD, gain=gain)
+        self._X_OD = X_OD
+        self._X_CO = self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+        self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C)
+
+    def _calc_V_C(self, context, output) -> None:
+        X_CO = self._X_CO.Eval(context)
+        output.SetFromVector(self._law.velocity(X_CO, X_CO.multiply(self._X_OD)))
