@@ -35,6 +35,7 @@ napoleon_numpy_docstring = False
 nitpicky = True
 nitpick_ignore_regex = [
     (r"py:.*", r"(pydrake|numpy|np|matplotlib|dask|distributed|scipy|psutil|tqdm)(\..*)?"),
-    (r"py:.*", r"(pathlib|collections|typing|argparse|concurrent|multiprocessing|io)\..*"),
+    (r"py:.*", r"(pathlib|collections|typing|argparse|concurrent|multiprocessing|io|importlib)"
+               r"\..*"),
     (r"py:.*", r"(Path|Any|Callable|Iterable|Iterator|Sequence|Mapping|NDArray|ndarray)"),
 ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -258,6 +259,9 @@ def main(argv: list[str] | None = None) -> int:
                    "laws": _command_laws}[args.command]
         try:
             return command(args)
+        except BrokenPipeError:  # the reader of the output has gone (drake-vs laws | head)
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 1
         except (ConfigError, RenderError, OSError) as error:
             print(f"drake-vs: error: {error}", file=sys.stderr)
             return 2

@@ -71,9 +71,18 @@ class AdaptiveGainConfig:
                               f"{prefix}gain_at_infinity ({self.gain_at_infinity!r})")
 
 
+def check_adaptive_gain(controller: LeafSystem, law: str) -> None:
+    """Raise ConfigError unless the law ``law`` gives its error, which the adaptive gain
+    needs."""
+    if not controller.HasOutputPort("error"):
+        raise ConfigError(f'law {law!r}: the adaptive gain needs the law\'s error (an output '
+                          'port named "error")')
+
+
 def add_command_stages(builder: DiagramBuilder, controller: LeafSystem, *,
                        saturation: VelocityLimits | None,
-                       adaptive_gain: AdaptiveGainConfig | None) -> OutputPort:
+                       adaptive_gain: AdaptiveGainConfig | None,
+                       law: str | None = None) -> OutputPort:
     """Add the adaptive gain, then the saturation, behind ``controller`` in ``builder``.
 
     With ``adaptive_gain`` the law must have been built with gain 1 (its twist is linear in
@@ -85,6 +94,7 @@ def add_command_stages(builder: DiagramBuilder, controller: LeafSystem, *,
         controller: the law, with output ``V_C`` (and ``error`` for the adaptive gain).
         saturation: the speed limits; None for no saturation.
         adaptive_gain: the adaptive gain; None for the law's own constant gain.
+        law: the law's name, for errors (default: its class name).
 
     Returns:
         The output port of the twist that drives the camera (the controller's own ``V_C``
@@ -97,10 +107,7 @@ def add_command_stages(builder: DiagramBuilder, controller: LeafSystem, *,
     port = controller.GetOutputPort("V_C")
     if adaptive_gain is not None:
         adaptive_gain.validate()
-        law = type(controller).__name__
-        if not controller.HasOutputPort("error"):
-            raise ConfigError(f'{law}: the adaptive gain needs the law\'s error (an output '
-                              f'port named "error")')
+        check_adaptive_gain(controller, law or type(controller).__name__)
         error = controller.GetOutputPort("error")
         stage = builder.AddNamedSystem("adaptive_gain", AdaptiveGain(
             error_size=error.size(), gain_at_zero=adaptive_gain.gain_at_zero,

@@ -152,6 +152,8 @@ class Scenario:
             self.calibration.validate()
         except ValueError as error:
             raise ConfigError(str(error)) from None
+        if self.method not in METHODS:  # made once (and cached) to check its ports
+            plugins.law_reads(self.method, self.law_arguments())
         external_estimator = plugins.is_external(self.estimator, plugins.ESTIMATOR_GROUP)
         if external_estimator:  # what it gives is checked where the loop is built
             plugins.load(self.estimator, plugins.ESTIMATOR_GROUP)

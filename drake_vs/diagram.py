@@ -23,7 +23,7 @@ from pydrake.systems.primitives import (
 from drake_vs import plugins
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
-from drake_vs.command_shaping import add_command_stages
+from drake_vs.command_shaping import add_command_stages, check_adaptive_gain
 from drake_vs.config import Scenario
 from drake_vs.controllers import CONTROLLERS, goal_image_px
 from drake_vs.errors import ConfigError
@@ -165,6 +165,8 @@ def check_buildable(scenario: Scenario) -> None:
     controller = make_controller(scenario)
     plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
                            make_estimator(scenario, goal_image_px(scenario))[0])
+    if scenario.adaptive_gain is not None:
+        check_adaptive_gain(controller, scenario.method)
     if scenario.arm is not None:
         arm_placement_for(scenario)
 
@@ -257,7 +259,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     # The twist that drives the camera: the law's, through the adaptive gain and the
     # saturation when the scenario asks for them (docs/command-shaping.md).
     V_C = add_command_stages(builder, controller, saturation=scenario.saturation,
-                             adaptive_gain=scenario.adaptive_gain)
+                             adaptive_gain=scenario.adaptive_gain, law=scenario.method)
     builder.Connect(V_C, kinematics.GetInputPort("V_C"))
 
     loggers = {}

@@ -99,8 +99,8 @@ def test_the_adaptive_gain_needs_the_error():
 
     builder = DiagramBuilder()
     law = builder.AddSystem(NoError())
-    with pytest.raises(ConfigError, match=r'NoError: the adaptive gain needs the law\'s error '
-                                          r'\(an output port named "error"\)'):
+    with pytest.raises(ConfigError, match=r"law 'NoError': the adaptive gain needs the law's "
+                                          r'error \(an output port named "error"\)'):
         add_command_stages(builder, law, saturation=None, adaptive_gain=AdaptiveGainConfig())
     add_command_stages(builder, law, saturation=VelocityLimits(1.0), adaptive_gain=None)
     builder = DiagramBuilder()
