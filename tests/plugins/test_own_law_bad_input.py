@@ -100,33 +100,22 @@ def test_an_estimator_that_gives_what_the_law_does_not_read(capsys):
             "that gives homography") in err
 
 
-def test_a_law_that_becomes_singular_ends_the_run_singular(capsys):
+@pytest.mark.parametrize(("law", "termination", "message"), [
+    ("SingularNearTheGoal", "singular", "undefined this near the goal at t = "),
+    ("NonFiniteNearTheGoal", "diverged", "the law's command is not finite at t = "),
+    ("RaisesNearTheGoal", "law_error",
+     "the law raised KeyError: 'no twist this near the goal' at t = "),
+])
+def test_a_law_that_fails_mid_run_ends_it_with_a_stated_reason(capsys, law, termination,
+                                                               message):
     # PBVS's rotation angle on a 90° optical-axis rotation is θ(t) = (π/2) e^(−t) (λ = 1/s):
-    # the law, undefined below π/4, ends the run there, at t = ln 2.
-    metrics = run_json(capsys, "--method", "support.bad_laws:SingularNearTheGoal", *ROTATION)
-    assert metrics["termination"] == "singular"
-    assert metrics["termination_message"].startswith("undefined this near the goal at t = ")
+    # each law fails below π/4, so the run ends there, at t = ln 2, with its reason.
+    metrics = run_json(capsys, "--method", f"support.bad_laws:{law}", *ROTATION)
+    assert metrics["termination"] == termination
+    assert metrics["termination_message"].startswith(message)
     assert metrics["simulated_time_s"] == pytest.approx(
         math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
     assert metrics["time_to_convergence_s"] is None
-
-
-def test_a_law_whose_twist_becomes_non_finite_ends_the_run_diverged(capsys):
-    metrics = run_json(capsys, "--method", "support.bad_laws:NonFiniteNearTheGoal", *ROTATION)
-    assert metrics["termination"] == "diverged"
-    assert metrics["termination_message"].startswith("the law's command is not finite at t = ")
-    assert metrics["simulated_time_s"] == pytest.approx(
-        math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
-    assert metrics["time_to_convergence_s"] is None
-
-
-def test_a_law_that_raises_its_own_exception_ends_the_run_law_error(capsys):
-    metrics = run_json(capsys, "--method", "support.bad_laws:RaisesNearTheGoal", *ROTATION)
-    assert metrics["termination"] == "law_error"
-    assert metrics["termination_message"].startswith(
-        "the law raised KeyError: 'no twist this near the goal' at t = ")
-    assert metrics["simulated_time_s"] == pytest.approx(
-        math.log(math.pi / 2 / FAILS_BELOW_RAD), abs=1e-5)
 
 
 def test_a_law_without_error_under_the_adaptive_gain_is_one_line(capsys):
