@@ -142,12 +142,12 @@ def make_law(name: str, **arguments) -> LeafSystem:
                           f"{', '.join(outputs) or 'none'})")
     if V_C.get_data_type() != PortDataType.kVectorValued or V_C.size() != 6:
         raise ConfigError(f"law {name!r}: its output 'V_C' must be a vector of 6")
-    unknown = [port for port in _ports(system, inputs=True) if port not in LAW_INPUTS]
+    inputs = _ports(system, inputs=True)
+    unknown = [port for port in inputs if port not in LAW_INPUTS]
     if unknown:
         raise ConfigError(f"law {name!r}: input port {unknown[0]!r} is none the builder "
                           f"can feed; a law's inputs are any of: {', '.join(LAW_INPUTS)}")
-    estimates = [port for port in _ports(system, inputs=True) if port in ESTIMATES]
-    if len(estimates) > 1:
+    if len([port for port in inputs if port in ESTIMATES]) > 1:
         raise ConfigError(f"law {name!r}: reads both X_CO and homography; one estimator "
                           "gives one of them")
     return system
@@ -170,16 +170,19 @@ def make_estimator(name: str, **arguments) -> LeafSystem:
     return system
 
 
+def _estimate(system: LeafSystem, inputs: bool) -> str | None:
+    found = [port for port in _ports(system, inputs) if port in ESTIMATES]
+    return found[0] if found else None
+
+
 def estimate_of(system: LeafSystem) -> str | None:
     """Which estimate a system gives (X_CO or homography), or None."""
-    found = [port for port in _ports(system, inputs=False) if port in ESTIMATES]
-    return found[0] if found else None
+    return _estimate(system, inputs=False)
 
 
 def law_estimate(system: LeafSystem) -> str | None:
     """Which estimate a law reads (X_CO or homography), or None for one that needs none."""
-    found = [port for port in _ports(system, inputs=True) if port in ESTIMATES]
-    return found[0] if found else None
+    return _estimate(system, inputs=True)
 
 
 def check_estimate(law: str, estimator_name: str, controller: LeafSystem,

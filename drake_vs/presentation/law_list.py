@@ -4,20 +4,20 @@ it can run on; and every estimator (docs/own-law.md)."""
 from drake_vs import plugins
 from drake_vs.config import ConfigError, scenario_with
 from drake_vs.controllers import goal_image_px
-from drake_vs.diagram import make_controller
+from drake_vs.diagram import make_controller, make_estimator
 from drake_vs.estimation import ESTIMATORS
 from drake_vs.methods import METHODS, estimators_of, law_names
 
 
 def installed_estimates() -> dict[str, str | None]:
-    """What each installed estimator gives (X_CO or homography; None if it cannot be made)."""
-    scenario = scenario_with()
+    """What each installed estimator gives (X_CO or homography; None if it cannot be made),
+    made as a run's loop makes it."""
     given = {}
     for name in plugins.installed(plugins.ESTIMATOR_GROUP):
+        scenario = scenario_with(estimator=name)
         try:
-            given[name] = plugins.estimate_of(plugins.make_estimator(
-                name, camera=scenario.assumed_camera(), target=scenario.target,
-                X_OD=scenario.goal_pose(), desired_image_points_px=goal_image_px(scenario)))
+            given[name] = plugins.estimate_of(
+                make_estimator(scenario, goal_image_px(scenario))[0])
         except ConfigError:
             given[name] = None
     return given

@@ -14,7 +14,7 @@ from support.own_law import LAW
 
 from drake_vs import ConfigError, cli
 from drake_vs.presentation.style import LAWS, law_colour
-from drake_vs.studies.dask_cluster import DaskConfig, connect
+from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.sampling import PoseSampling
 
@@ -78,13 +78,9 @@ def test_the_figures_draw_the_law_in_a_colour_of_its_own(reproduced):
 
 
 @pytest.fixture(scope="module")
-def client():
+def client(dask_client):
     """A local Dask cluster of one worker, started before any test changes sys.path."""
-    client = connect(DaskConfig(workers=1))
-    yield client
-    cluster = client.cluster
-    client.close()
-    cluster.close()
+    return dask_client
 
 
 def test_a_domain_study_on_dask_runs_the_law(tmp_path, client):

@@ -12,7 +12,7 @@ from drake_vs.config import Scenario, scenario_with
 from drake_vs.errors import ConfigError
 from drake_vs.simulate import run
 from drake_vs.studies.benchmark import Study, execute
-from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
+from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.executors import InProcess, Job, ProcessPool, batches, run_specs
 from drake_vs.studies.sampling import PoseSampling
@@ -30,12 +30,8 @@ DOMAIN = DomainStudy(methods=["shortest-path", "ibvs"],
 
 
 @pytest.fixture(scope="module")
-def client():
-    client = connect(DaskConfig(workers=1))
-    yield client
-    cluster = client.cluster
-    client.close()
-    cluster.close()
+def client(dask_client):
+    return dask_client
 
 
 def without_wall_time(record: dict) -> dict:
