@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 
 class DegenerateGeometryError(ValueError):
@@ -139,16 +140,20 @@ def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np
 
 def stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
     """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …]."""
-    x, y = xy[:, 0], xy[:, 1]
-    inverse_Z = 1.0 / Z
-    L = np.zeros((len(xy), 2, 6))
-    L[:, 0, 0] = L[:, 1, 1] = -inverse_Z
-    L[:, 0, 2], L[:, 1, 2] = x * inverse_Z, y * inverse_Z
-    L[:, 0, 3] = L[:, 1, 4] = x * y
-    L[:, 1, 4] *= -1.0
-    L[:, 0, 4], L[:, 1, 3] = -(1.0 + x * x), 1.0 + y * y
-    L[:, 0, 5], L[:, 1, 5] = y, -x
-    return L.reshape(-1, 6)
+    return _stacked_interaction_matrix(np.ascontiguousarray(xy, dtype=float),
+                                       np.ascontiguousarray(Z, dtype=float))
+
+
+@njit(cache=True)
+def _stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+    L = np.empty((2 * len(xy), 6))
+    for i in range(len(xy)):
+        x, y, inverse_Z = xy[i, 0], xy[i, 1], 1.0 / Z[i]
+        L[2 * i, 0], L[2 * i, 1], L[2 * i, 2] = -inverse_Z, 0.0, x * inverse_Z
+        L[2 * i, 3], L[2 * i, 4], L[2 * i, 5] = x * y, -(1.0 + x * x), y
+        L[2 * i + 1, 0], L[2 * i + 1, 1], L[2 * i + 1, 2] = 0.0, -inverse_Z, y * inverse_Z
+        L[2 * i + 1, 3], L[2 * i + 1, 4], L[2 * i + 1, 5] = 1.0 + y * y, -x * y, -x
+    return L
 
 
 # Relative singular value below which a Jacobian is rank-deficient (a singular configuration).
@@ -175,11 +180,22 @@ def solve_least_squares(A: np.ndarray, b: np.ndarray, *, what: str) -> np.ndarra
         DegenerateGeometryError: (``singular``) naming ``what`` when A is not finite or has
             rank below n: the run then ends as ``singular`` instead of integrating NaNs.
     """
-    if not np.isfinite(A).all():
+    rank, x = _solve_least_squares(np.ascontiguousarray(A, dtype=float),
+                                   np.ascontiguousarray(b, dtype=float))
+    if rank < 0:
         raise DegenerateGeometryError(f"{what} is not finite", reason="singular")
-    U, sigma, Vt = np.linalg.svd(A, full_matrices=False)
-    if len(sigma) < A.shape[1] or not sigma[-1] > SINGULAR_TOLERANCE * sigma[0]:
-        rank = int(np.count_nonzero(sigma > SINGULAR_TOLERANCE * sigma[0]))
+    if rank < A.shape[1]:
         raise DegenerateGeometryError(f"{what} lost rank ({rank} < {A.shape[1]})",
                                       reason="singular")
-    return Vt.T @ ((U.T @ b) / sigma)
+    return x
+
+
+@njit(cache=True)
+def _solve_least_squares(A: np.ndarray, b: np.ndarray) -> tuple[int, np.ndarray]:
+    """(rank of A, or −1 when A is not finite; A⁺ b when the rank is full) (compiled)."""
+    if not np.all(np.isfinite(A)):
+        return -1, np.zeros(A.shape[1])
+    U, sigma, Vt = np.linalg.svd(A, full_matrices=False)
+    if len(sigma) < A.shape[1] or not sigma[-1] > SINGULAR_TOLERANCE * sigma[0]:
+        return int(np.count_nonzero(sigma > SINGULAR_TOLERANCE * sigma[0])), np.zeros(A.shape[1])
+    return A.shape[1], Vt.T @ ((U.T @ b) / sigma)

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from pydrake.common.eigen_geometry import Quaternion
+from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
-from drake_vs.geometry import DegenerateGeometryError, quaternion_rate, rotation_from_quaternion
+from drake_vs.geometry import DegenerateGeometryError
 from drake_vs.trial_stages import TrialStages
 
 
@@ -26,11 +24,37 @@ def pose_from_state(state: np.ndarray) -> RigidTransform:
         DegenerateGeometryError: (``diverged``) for a state that is not finite or whose
             quaternion cannot be normalised.
     """
-    values = state.tolist()
-    norm = math.hypot(*values[:4])  # without overflow
-    if not (0.0 < norm < math.inf and math.isfinite(sum(values[4:7]))):
+    R_WC = _rotation_of_state(np.ascontiguousarray(state, dtype=float))
+    if R_WC is None:
         raise DegenerateGeometryError("the camera state is not finite", reason="diverged")
-    return RigidTransform(RotationMatrix(Quaternion(state[:4] / norm)), state[4:7])
+    return RigidTransform(RotationMatrix(R_WC), state[4:7])
+
+
+@njit(cache=True)
+def _rotation_of_state(state: np.ndarray) -> np.ndarray | None:
+    """R_WC of a state [q_WC, p_WC] (``rotation_from_quaternion``), or None when the state is
+    not finite or its quaternion cannot be normalised (compiled)."""
+    if not np.all(np.isfinite(state[:7])):
+        return None
+    largest = np.max(np.abs(state[:4]))  # scaled by it first, the norm cannot overflow
+    if not largest > 0.0:
+        return None
+    w, x, y, z = state[0], state[1], state[2], state[3]
+    norm = np.sqrt(w * w + x * x + y * y + z * z)
+    if not norm < np.inf:
+        w, x, y, z = w / largest, x / largest, y / largest, z / largest
+        norm = np.sqrt(w * w + x * x + y * y + z * z)
+    return _rotation(w / norm, x / norm, y / norm, z / norm)
+
+
+@njit(cache=True)
+def _rotation(w: float, x: float, y: float, z: float) -> np.ndarray:
+    """The rotation matrix of a unit quaternion (w, x, y, z)."""
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
 
 
 def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
@@ -39,10 +63,21 @@ def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
     ṗ_WC = R_WC v and q̇_WC = ½ q_WC ⊗ (0, ω), the quaternion form of Ṙ_WC = R_WC [ω]×.
     The quaternion rate preserves ‖q‖ exactly, so the integrator only sees its own error.
     """
-    q = state[:4]
+    return _camera_state_rate(np.ascontiguousarray(state, dtype=float),
+                              np.ascontiguousarray(V_C, dtype=float))
+
+
+@njit(cache=True)
+def _camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
+    qw, qx, qy, qz = state[0], state[1], state[2], state[3]
+    wx, wy, wz = V_C[3], V_C[4], V_C[5]
     rate = np.empty(7)
-    rate[:4] = quaternion_rate(q, V_C[3:6])
-    rate[4:7] = rotation_from_quaternion(q) @ V_C[:3]
+    rate[0] = 0.5 * (-qx * wx - qy * wy - qz * wz)
+    rate[1] = 0.5 * (qw * wx + qy * wz - qz * wy)
+    rate[2] = 0.5 * (qw * wy - qx * wz + qz * wx)
+    rate[3] = 0.5 * (qw * wz + qx * wy - qy * wx)
+    scale = 1.0 / np.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
+    rate[4:7] = _rotation(qw * scale, qx * scale, qy * scale, qz * scale) @ V_C[:3]
     return rate
 
 

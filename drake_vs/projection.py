@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
@@ -48,6 +49,25 @@ def project_many(camera: PinholeCamera, p_CP: np.ndarray) -> np.ndarray:
         uv = camera.pixels(p_CP[..., :2] / p_CP[..., 2:3])
     uv[p_CP[..., 2] <= 0.0] = np.nan
     return uv.reshape(len(p_CP), -1)
+
+
+@njit(cache=True)
+def _image_and_depths(R_CO: np.ndarray, p_CO: np.ndarray, p_OP: np.ndarray, focal: float,
+                      c_u: float, c_v: float) -> tuple[np.ndarray, np.ndarray]:
+    """(pixels (2N,), depths (N,)) of the points p_OP seen from a camera at X_CO: ``project``
+    of ``points_in_camera``, NaN pixels at or behind the camera (compiled)."""
+    count = len(p_OP)
+    uv, Z = np.empty(2 * count), np.empty(count)
+    for i in range(count):
+        a, b, c = p_OP[i, 0], p_OP[i, 1], p_OP[i, 2]
+        X = R_CO[0, 0] * a + R_CO[0, 1] * b + R_CO[0, 2] * c + p_CO[0]
+        Y = R_CO[1, 0] * a + R_CO[1, 1] * b + R_CO[1, 2] * c + p_CO[1]
+        Z[i] = R_CO[2, 0] * a + R_CO[2, 1] * b + R_CO[2, 2] * c + p_CO[2]
+        if Z[i] > 0.0:
+            uv[2 * i], uv[2 * i + 1] = X / Z[i] * focal + c_u, Y / Z[i] * focal + c_v
+        else:
+            uv[2 * i], uv[2 * i + 1] = np.nan, np.nan
+    return uv, Z
 
 
 class _FrameNoise:
@@ -108,7 +128,7 @@ class CameraProjection(LeafSystem):
     ) -> None:
         super().__init__()
         self._camera = camera
-        self._p_OP = target.p_OP
+        self._p_OP = np.ascontiguousarray(target.p_OP, dtype=float)
         self._X_WO = X_WO if X_WO is not None else RigidTransform()
         n = len(self._p_OP)
         if not (math.isfinite(noise_std_px) and noise_std_px >= 0.0):
@@ -121,8 +141,9 @@ class CameraProjection(LeafSystem):
             raise ValueError("pixel noise needs a frame period (frame_period_s): noise drawn "
                              "at every derivative evaluation would stall the integrator")
         self._period = frame_period_s
+        self._intrinsics = (float(camera.focal_px), *map(float, camera.principal_point_px))
         self._last_key: bytes | None = None
-        self._last_p_CP = np.zeros((0, 3))
+        self._last_image = (np.zeros(2 * n), np.zeros(n))
         self._noise = _FrameNoise(noise_std_px, noise_seed, 2 * n) if noise_std_px else None
         self._X_WC = self.DeclareAbstractInputPort(
             "X_WC", AbstractValue.Make(RigidTransform())
@@ -130,25 +151,27 @@ class CameraProjection(LeafSystem):
         self.DeclareVectorOutputPort("image_points", 2 * n, self._calc_image_points)
         self.DeclareVectorOutputPort("depths", n, self._calc_depths)
 
-    def _p_CP(self, context) -> np.ndarray:
-        # Both outputs need p_CP: it is kept for the last camera pose seen, a pure function
-        # of the input, so that evaluating both costs one transform.
+    def _image(self, context) -> tuple[np.ndarray, np.ndarray]:
+        # Both outputs need p_CP: the image and the depths are kept for the last camera pose
+        # seen, a pure function of the input, so that evaluating both costs one projection.
         X_WC = self._X_WC.Eval(context)
         key = X_WC.GetAsMatrix34().tobytes()
         if key != self._last_key:
             self._last_key = key
-            self._last_p_CP = points_in_camera(X_WC.InvertAndCompose(self._X_WO), self._p_OP)
-        return self._last_p_CP
+            X_CO = X_WC.InvertAndCompose(self._X_WO)
+            self._last_image = _image_and_depths(X_CO.rotation().matrix(), X_CO.translation(),
+                                                 self._p_OP, *self._intrinsics)
+        return self._last_image
 
     def frame_index(self, t: float) -> int:
         """k = ⌊t / T⌋, robust to the rounding of sample times k T."""
         return math.floor(t / self._period + 1e-9)
 
     def _calc_image_points(self, context, output) -> None:
-        uv = project(self._camera, self._p_CP(context)).ravel()
+        uv = self._image(context)[0]
         if self._noise is not None:
             uv = uv + self._noise(self.frame_index(context.get_time()))
         output.SetFromVector(uv)
 
     def _calc_depths(self, context, output) -> None:
-        output.SetFromVector(self._p_CP(context)[:, 2])
+        output.SetFromVector(self._image(context)[1])

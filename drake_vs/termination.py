@@ -3,10 +3,12 @@ benchmark, with this project's additions), checked on the true camera state."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 from pydrake.systems.framework import EventStatus
 
-from drake_vs import metrics
 from drake_vs.arm.setup import outside_limits
 from drake_vs.camera import PinholeCamera
 from drake_vs.config import Scenario
@@ -22,6 +24,53 @@ def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
     R_WC = rotation_from_quaternion(state[:4])
     p_CP = (p_WP - state[4:7]) @ R_WC
     return project(camera, p_CP).ravel(), p_CP[:, 2]
+
+
+# What _first_problem found, in the order checked.
+_NONE, _NOT_FINITE, _TOO_FAR, _BEHIND, _LEFT_IMAGE, _CONVERGED = range(6)
+
+
+@njit(cache=True)
+def _first_problem(state: np.ndarray, p_WP: np.ndarray, p_WO: np.ndarray, max_distance: float,
+                   focal: float, c_u: float, c_v: float, width: float, height: float,
+                   finite_image: bool, convergence_px: float, s_star: np.ndarray
+                   ) -> tuple[int, int, float]:
+    """(what, point index, value) of the first termination reason that a camera state
+    [q_WC, p_WC] meets, in the order of Termination.check: a non-finite state, the camera
+    beyond max_distance (value: its distance), a point at or behind the camera (index, its
+    depth), a point outside the finite image, a mean pixel error below convergence_px
+    (compiled; the projection of ideal_image)."""
+    if not np.all(np.isfinite(state)):
+        return _NOT_FINITE, -1, 0.0
+    p_WC = state[4:7]
+    distance = np.sqrt(np.sum((p_WC - p_WO) ** 2))
+    if distance > max_distance:
+        return _TOO_FAR, -1, distance
+    w, x, y, z = state[0], state[1], state[2], state[3]
+    scale = 1.0 / np.sqrt(w * w + x * x + y * y + z * z)
+    w, x, y, z = w * scale, x * scale, y * scale, z * scale
+    R_WC = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+    p_CP = (p_WP - p_WC) @ R_WC
+    nearest = np.argmin(p_CP[:, 2])
+    if p_CP[nearest, 2] <= 0.0:
+        return _BEHIND, nearest, p_CP[nearest, 2]
+    count = len(p_WP)
+    inside, error_sum = True, 0.0
+    for i in range(count):
+        u = p_CP[i, 0] / p_CP[i, 2] * focal + c_u
+        v = p_CP[i, 1] / p_CP[i, 2] * focal + c_v
+        inside = inside and 0.0 <= u <= width and 0.0 <= v <= height
+        du, dv = u - s_star[2 * i], v - s_star[2 * i + 1]
+        error_sum += np.sqrt(du * du + dv * dv)
+    if finite_image and not inside:
+        return _LEFT_IMAGE, -1, 0.0
+    if error_sum / count < convergence_px:
+        return _CONVERGED, -1, 0.0
+    return _NONE, -1, 0.0
 
 
 # An accepted step this short (× max(1, t), s) after a rejected trial that met degenerate
@@ -49,13 +98,15 @@ class Termination:
                            else loop.kinematics.GetOutputPort("joint_velocities"))
         self._last_t = 0.0
         self._diagram = loop.diagram
-        self._s_star = loop.s_star
+        self._s_star = np.ascontiguousarray(loop.s_star, dtype=float)
         self._finite_image = not scenario.infinite_image_plane()
         self._stop_at_convergence = scenario.stop_at_convergence
         self._convergence_px = scenario.convergence_px
-        self._camera = scenario.camera
-        self._p_WP = X_WO.multiply(scenario.target.p_OP.T).T
+        self._p_WP = np.ascontiguousarray(X_WO.multiply(scenario.target.p_OP.T).T)
         self._p_WO = X_WO.translation()
+        camera = scenario.camera
+        self._intrinsics = tuple(float(value) for value in (
+            camera.focal_px, *camera.principal_point_px, *camera.image_size_px))
         self._max_distance = scenario.divergence_factor * np.linalg.norm(
             loop.X_WD.translation() - self._p_WO
         )
@@ -66,26 +117,24 @@ class Termination:
               ) -> tuple[str, str] | None:
         """The termination reason and message for a camera state (and the arm's joint
         positions q) at time t, if any."""
-        if not np.all(np.isfinite(state)):
+        found, index, value = _first_problem(
+            np.ascontiguousarray(state, dtype=float), self._p_WP, self._p_WO,
+            self._max_distance, *self._intrinsics, self._finite_image,
+            self._convergence_px if self._stop_at_convergence else -math.inf, self._s_star)
+        if found == _NOT_FINITE:
             return "diverged", f"the camera state became non-finite at t = {t:.4g} s"
         if q is not None:
             problem = outside_limits(self._arm.model, q)
             if problem is not None:
                 return "joint_limit", f"{problem} at t = {t:.4g} s"
-        distance = np.linalg.norm(state[4:7] - self._p_WO)
-        if distance > self._max_distance:
-            return "diverged", f"the camera is {distance:.3g} m from the target at t = {t:.4g} s"
-        image_points, depths = ideal_image(state, self._camera, self._p_WP)
-        if np.min(depths) <= 0.0:
-            i = int(np.argmin(depths))
+        if found == _TOO_FAR:
+            return "diverged", f"the camera is {value:.3g} m from the target at t = {t:.4g} s"
+        if found == _BEHIND:
             return ("point_behind_camera",
-                    f"target point {i} is at depth {depths[i]:.3g} m at t = {t:.4g} s")
-        if self._finite_image and not self._camera.inside_image(image_points.reshape(-1, 2)):
+                    f"target point {index} is at depth {value:.3g} m at t = {t:.4g} s")
+        if found == _LEFT_IMAGE:
             return "features_left_image", f"a feature left the image at t = {t:.4g} s"
-        if self._stop_at_convergence and (
-            metrics.mean_pixel_error(image_points[None, :], self._s_star)[0]
-            < self._convergence_px
-        ):
+        if found == _CONVERGED:
             return "converged", f"converged by the step ending at t = {t:.4g} s"
         return None
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
@@ -17,6 +18,21 @@ def desired_view(X_OD: RigidTransform, target: Target) -> tuple[np.ndarray, np.n
     if np.any(p_DP[:, 2] <= 0.0):
         raise ValueError("the goal pose must see every target point in front of the camera")
     return p_DP[:, :2] / p_DP[:, 2:3], p_DP[:, 2]
+
+
+@njit(cache=True)
+def _normalised(image_points: np.ndarray, focal: float, c_u: float, c_v: float
+                ) -> np.ndarray | None:
+    """Normalised image points (N×2) of pixels [u₁, v₁, …] (2N,) (PinholeCamera.normalised),
+    or None when one is not finite (compiled)."""
+    count = len(image_points) // 2
+    xy = np.empty((count, 2))
+    for i in range(count):
+        u, v = image_points[2 * i], image_points[2 * i + 1]
+        if not (np.isfinite(u) and np.isfinite(v)):
+            return None
+        xy[i, 0], xy[i, 1] = (u - c_u) * (1.0 / focal), (v - c_v) * (1.0 / focal)
+    return xy
 
 
 class ImageBasedController(LeafSystem):
@@ -59,6 +75,8 @@ class ImageBasedController(LeafSystem):
             self.xy_star = self._camera.normalised(
                 np.asarray(desired_image_points_px, dtype=float).reshape(-1, 2))
         self.count = len(self.Z_star)
+        self._intrinsics = (float(self._camera.focal_px),
+                            *map(float, self._camera.principal_point_px))
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self.count)
         self._depths = self.DeclareVectorInputPort("depths", self.count)
         self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
@@ -68,8 +86,11 @@ class ImageBasedController(LeafSystem):
                                          prerequisites_of_calc={self.all_input_ports_ticket()})
 
     def _normalised_points(self, context) -> np.ndarray:
-        uv = check_image_points(self._image_points.Eval(context), self.count)
-        return self._camera.normalised(uv)
+        image_points = self._image_points.Eval(context)
+        xy = _normalised(image_points, *self._intrinsics)
+        if xy is None:
+            check_image_points(image_points, self.count)  # raises, naming the point
+        return xy
 
     def _calc_V_C(self, context, output) -> None:
         xy = self._normalised_points(context)

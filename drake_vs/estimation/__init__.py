@@ -5,9 +5,9 @@ from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose, model_null
 from drake_vs.estimation.homography import (
     HomographyDecomposition,
     HomographyEstimate,
-    decompose_homography,
     euclidean_homography,
 )
+from drake_vs.estimation.homography_decomposition import decompose_homography
 from drake_vs.estimation.homography_estimator import HomographyEstimator
 from drake_vs.estimation.true_pose import TruePoseEstimator
 

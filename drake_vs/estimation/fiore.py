@@ -12,6 +12,7 @@ noise-free data.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
@@ -55,41 +56,72 @@ def absolute_orientation(P: np.ndarray, Q: np.ndarray) -> tuple[float, np.ndarra
 
     Works for coplanar P (rank 2 after centring), thanks to the determinant correction.
     """
+    P, Q = np.ascontiguousarray(P, dtype=float), np.ascontiguousarray(Q, dtype=float)
     return _align(P, P - P.mean(axis=0), Q)
 
 
+@njit(cache=True)
 def _align(P: np.ndarray, P0: np.ndarray, Q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     # Umeyama's closed form, with the model's centred points P0 given. As Σ P0ᵢ = 0, the
     # cross-covariance Σ (Qᵢ − Q̄) P0ᵢᵀ needs no centring of Q.
     U, D, Vt = np.linalg.svd(Q.T @ P0)
     R = U @ Vt
     trace_DS = D[0] + D[1] + D[2]
-    if _det3(R) < 0.0:  # a reflection: flip the axis of least variance
+    if np.linalg.det(R) < 0.0:  # a reflection: flip the axis of least variance
         U[:, 2] = -U[:, 2]
         R = U @ Vt
         trace_DS -= 2.0 * D[2]
-    c = trace_DS / float(np.sum(P0 * P0))
+    c = trace_DS / np.sum(P0 * P0)
     count = 1.0 / len(P)
     return c, R, Q.sum(axis=0) * count - c * (R @ (P.sum(axis=0) * count))
 
 
+# What _fiore_pose found: a pose, undetermined depths, or depths of mixed signs.
+_POSE, _SINGULAR, _BEHIND = 0, 1, 2
+
+
+@njit(cache=True)
+def _fiore_pose(V2T: np.ndarray, p_OP: np.ndarray, P0: np.ndarray, rays_C: np.ndarray
+                ) -> tuple[int, np.ndarray, np.ndarray]:
+    """(what it found, R_CO, p_CO): Fiore's depths, then absolute orientation (compiled)."""
+    count, blocks = rays_C.shape[0], V2T.shape[0]
+    # A[3k + j, i] = V₂[i, k] mᵢ[j], so that A ζ = Σᵢ ζᵢ mᵢ V₂[i, k] stacked over k.
+    A = np.empty((3 * blocks, count))
+    for k in range(blocks):
+        for i in range(count):
+            for j in range(3):
+                A[3 * k + j, i] = V2T[k, i] * rays_C[i, j]
+    _, singular_values, Vt = np.linalg.svd(A)
+    if len(singular_values) < count - 1 or not (
+        singular_values[count - 2] >= RANK_TOLERANCE * singular_values[0]
+    ):
+        return _SINGULAR, np.zeros((3, 3)), np.zeros(3)
+    depths = Vt[count - 1].copy()
+    if depths.sum() < 0.0:
+        depths = -depths
+    if depths.min() <= 0.0:
+        return _BEHIND, np.zeros((3, 3)), np.zeros(3)
+    scale, R_CO, scaled_p_CO = _align(p_OP, P0, depths.reshape(-1, 1) * rays_C)
+    return _POSE, R_CO, scaled_p_CO * (1.0 / scale)
+
+
 class FioreModel:
     """A target prepared for Fiore's method: its null space V₂ and centred points, computed
-    once, so that each image costs two small SVDs.
+    once, so that each image costs two small SVDs (in one compiled call).
 
     Raises:
         ValueError: for a target that cannot determine a pose (see ``model_null_space``).
     """
 
     def __init__(self, p_OP: np.ndarray) -> None:
-        self.p_OP = np.asarray(p_OP, dtype=float)
+        self.p_OP = np.ascontiguousarray(p_OP, dtype=float)
         self.V2, self.rank = model_null_space(self.p_OP)
-        self._V2T = self.V2.T[:, None, :]
+        self._V2T = np.ascontiguousarray(self.V2.T)
         self._P0 = self.p_OP - self.p_OP.mean(axis=0)
 
     def align(self, Q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         """c, R, t with Qᵢ ≈ c R p_OPᵢ + t (Umeyama)."""
-        return _align(self.p_OP, self._P0, Q)
+        return _align(self.p_OP, self._P0, np.ascontiguousarray(Q, dtype=float))
 
     def pose(self, rays_C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """R_CO (3×3) and p_CO (3,) from the points' image rays (N×3).
@@ -98,27 +130,19 @@ class FioreModel:
             DegenerateGeometryError: when the depths are not determined (reason
                 ``singular``), or come out with mixed signs (``point_behind_camera``).
         """
-        count = len(self.p_OP)
-        # A[3k : 3k + 3, i] = V₂[i, k] mᵢ, so that A ζ = Σᵢ ζᵢ mᵢ V₂[i, k] stacked over k.
-        A = (self._V2T * rays_C.T[None, :, :]).reshape(-1, count)
-        _, singular_values, Vt = np.linalg.svd(A)
-        if len(singular_values) < count - 1 or singular_values[count - 2] < (
-            RANK_TOLERANCE * singular_values[0]
-        ):
+        found, R_CO, p_CO = _fiore_pose(self._V2T, self.p_OP, self._P0,
+                                        np.ascontiguousarray(rays_C, dtype=float))
+        if found == _SINGULAR:
             raise DegenerateGeometryError(
                 "Fiore pose estimation: the point depths are not determined by this view",
                 reason="singular",
             )
-        depths = Vt[-1]
-        if depths.sum() < 0.0:
-            depths = -depths
-        if depths.min() <= 0.0:
+        if found == _BEHIND:
             raise DegenerateGeometryError(
                 "Fiore pose estimation: the points cannot all be in front of the camera",
                 reason="point_behind_camera",
             )
-        scale, R_CO, scaled_p_CO = self.align(depths[:, None] * rays_C)
-        return R_CO, scaled_p_CO * (1.0 / scale)
+        return R_CO, p_CO
 
 
 def image_rays(uv: np.ndarray, camera: PinholeCamera) -> np.ndarray:
@@ -167,6 +191,7 @@ class FiorePoseEstimator(LeafSystem):
         self._camera = camera
         self._model = FioreModel(target.p_OP)
         self._count = len(target.p_OP)
+        self._intrinsics = (float(camera.focal_px), *map(float, camera.principal_point_px))
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self._count)
         self.DeclareAbstractOutputPort(
             "X_CO",
@@ -176,6 +201,24 @@ class FiorePoseEstimator(LeafSystem):
         )
 
     def _calc_X_CO(self, context, output) -> None:
-        uv = check_image_points(self._image_points.Eval(context), self._count)
-        R_CO, p_CO = self._model.pose(image_rays(uv, self._camera))
+        image_points = self._image_points.Eval(context)
+        rays = _image_rays(image_points, *self._intrinsics)
+        if rays is None:
+            check_image_points(image_points, self._count)  # raises, naming the point
+        R_CO, p_CO = self._model.pose(rays)
         output.set_value(RigidTransform(RotationMatrix(R_CO), p_CO))
+
+
+@njit(cache=True)
+def _image_rays(image_points: np.ndarray, focal: float, c_u: float, c_v: float
+                ) -> np.ndarray | None:
+    """``image_rays`` of pixels [u₁, v₁, …] (2N,), or None when one is not finite
+    (compiled)."""
+    count = len(image_points) // 2
+    rays = np.ones((count, 3))
+    for i in range(count):
+        u, v = image_points[2 * i], image_points[2 * i + 1]
+        if not (np.isfinite(u) and np.isfinite(v)):
+            return None
+        rays[i, 0], rays[i, 1] = (u - c_u) * (1.0 / focal), (v - c_v) * (1.0 / focal)
+    return rays

@@ -4,27 +4,22 @@ paper's Sec. V, eq. 10–11; docs/estimators.md).
 For points on a plane with unit normal n_D and distance d* from the goal camera D,
 p_C = H p_D with the Euclidean homography H = R_CD + (p_CD / d*) n_Dᵀ. It is estimated from
 pixel correspondences by the normalised DLT (Hartley), made Euclidean as H = K⁻¹ H_i K and
-scaled to unit middle singular value, then decomposed by the SVD method of Faugeras and
-Lustman (1988), in the form of Ma, Soatto, Košecká and Sastry (2004, §5.3), into four
-candidates; the points-in-front test keeps two, a reference normal chooses one.
+scaled to unit middle singular value, then decomposed
+(drake_vs.estimation.homography_decomposition).
 """
 
 from __future__ import annotations
 
 import dataclasses as dc
-import math
 
 import numpy as np
+from numba import njit
 
 from drake_vs.camera import PinholeCamera
-from drake_vs.estimation.fiore import _det3
 from drake_vs.geometry import DegenerateGeometryError
 
 # Relative singular-value level below which a point configuration has lost rank.
 RANK_TOLERANCE = 1e-9
-# σ₁ − σ₃ of the unit-middle-singular-value H below which it is taken as a pure rotation
-# (p_CD / d* = 0), where the decomposition's singular vectors are undefined.
-PURE_ROTATION_TOLERANCE = 1e-9
 
 
 @dc.dataclass(frozen=True)
@@ -55,6 +50,49 @@ def _hartley(points: np.ndarray) -> tuple[float, np.ndarray]:
     return np.sqrt(2.0) / spread, mean
 
 
+# What _dlt_solve found: G, coincident points, or a G not determined (collinear points).
+_SOLVED, _COINCIDENT, _UNDETERMINED = 0, 1, 2
+
+
+@njit(cache=True)
+def _dlt_solve(template: np.ndarray, homogeneous: np.ndarray, T_from: np.ndarray,
+               uv_to: np.ndarray) -> tuple[int, np.ndarray]:
+    """(what it found, G in pixels): the normalised DLT's rows for ``uv_to``, their null
+    vector, and the normalisations undone (compiled; see NormalisedDLT)."""
+    count = len(uv_to)
+    mean = uv_to.sum(axis=0) * (1.0 / count)
+    centred = uv_to - mean
+    spread = np.sqrt((centred * centred).sum(axis=1)).mean()
+    if not spread > 0.0:
+        return _COINCIDENT, np.eye(3)
+    s_to = np.sqrt(2.0) / spread
+    b = s_to * centred
+    rows = template.copy()
+    for i in range(count):
+        for j in range(3):
+            rows[2 * i, 6 + j] = b[i, 1] * homogeneous[i, j]
+            rows[2 * i + 1, 6 + j] = -b[i, 0] * homogeneous[i, j]
+    _, singular_values, Vt = np.linalg.svd(rows)
+    if not singular_values[7] > RANK_TOLERANCE * singular_values[0]:
+        return _UNDETERMINED, np.eye(3)
+    G = Vt[-1].copy().reshape(3, 3)
+    # Undo the normalisations: G_pixels = T_to⁻¹ G T_from.
+    T_to_inverse = np.array([[1.0 / s_to, 0.0, mean[0]], [0.0, 1.0 / s_to, mean[1]],
+                             [0.0, 0.0, 1.0]])
+    return _SOLVED, T_to_inverse @ G @ T_from
+
+
+def _solved(found: int, G: np.ndarray) -> np.ndarray:
+    """G, or the DegenerateGeometryError (``singular``) that ``found`` names."""
+    if found == _COINCIDENT:
+        raise DegenerateGeometryError("homography: the image points coincide", reason="singular")
+    if found == _UNDETERMINED:
+        raise DegenerateGeometryError(
+            "homography: not determined (collinear image points)", reason="singular"
+        )
+    return G
+
+
 class NormalisedDLT:
     """The normalised DLT (Hartley) from fixed points ``uv_from`` (N×2, N >= 4), prepared
     once: each ``solve(uv_to)`` then costs one small SVD.
@@ -69,14 +107,16 @@ class NormalisedDLT:
             raise DegenerateGeometryError(
                 f"homography: needs at least 4 coplanar points, got {count}", reason="singular"
             )
-        self._s_from, self._mean_from = _hartley(uv_from)
+        s_from, mean_from = _hartley(uv_from)
         homogeneous = np.ones((count, 3))
-        homogeneous[:, :2] = self._s_from * (uv_from - self._mean_from)
+        homogeneous[:, :2] = s_from * (uv_from - mean_from)
         self._homogeneous = homogeneous
         # The rows' first six columns depend on the "from" points only.
         self._template = np.zeros((2 * count, 9))
         self._template[0::2, 3:6] = -homogeneous
         self._template[1::2, 0:3] = homogeneous
+        self._T_from = np.array([[s_from, 0.0, -s_from * mean_from[0]],
+                                 [0.0, s_from, -s_from * mean_from[1]], [0.0, 0.0, 1.0]])
 
     def solve(self, uv_to: np.ndarray) -> np.ndarray:
         """G (3×3) with uv_to ∝ G uv_from, up to scale.
@@ -85,24 +125,8 @@ class NormalisedDLT:
             DegenerateGeometryError: (``singular``) when G is not determined (three or more
                 collinear points).
         """
-        s_to, mean_to = _hartley(uv_to)
-        b = s_to * (uv_to - mean_to)
-        rows = self._template.copy()
-        rows[0::2, 6:9] = b[:, 1:2] * self._homogeneous
-        rows[1::2, 6:9] = -b[:, 0:1] * self._homogeneous
-        _, singular_values, Vt = np.linalg.svd(rows)
-        if not singular_values[7] > RANK_TOLERANCE * singular_values[0]:
-            raise DegenerateGeometryError(
-                "homography: not determined (collinear image points)", reason="singular"
-            )
-        G = Vt[-1].reshape(3, 3)
-        # Undo the normalisations: G_pixels = T_to⁻¹ G T_from.
-        T_from = np.array([[self._s_from, 0.0, -self._s_from * self._mean_from[0]],
-                           [0.0, self._s_from, -self._s_from * self._mean_from[1]],
-                           [0.0, 0.0, 1.0]])
-        T_to_inverse = np.array([[1.0 / s_to, 0.0, mean_to[0]], [0.0, 1.0 / s_to, mean_to[1]],
-                                 [0.0, 0.0, 1.0]])
-        return T_to_inverse @ G @ T_from
+        return _solved(*_dlt_solve(self._template, self._homogeneous, self._T_from,
+                                   np.ascontiguousarray(uv_to, dtype=float)))
 
 
 def dlt_homography(uv_from: np.ndarray, uv_to: np.ndarray) -> np.ndarray:
@@ -136,14 +160,36 @@ class PlaneHomography:
 
     def estimate(self, uv_C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(H, σ, Vᵀ): the Euclidean homography and its singular values and right vectors."""
-        H = self._K_inverse @ self._dlt.solve(uv_C) @ self._K
-        _, sigma, Vt = np.linalg.svd(H)
-        scale = 1.0 / sigma[1]
-        m_C = np.ones((len(uv_C), 3))
-        m_C[:, :2] = self._camera.normalised(uv_C)
-        if float(((self.m_D @ H.T) * m_C).sum()) < 0.0:
-            scale = -scale
-        return H * scale, sigma * abs(scale), Vt
+        dlt = self._dlt
+        found, H, sigma, Vt = _euclidean_estimate(
+            dlt._template, dlt._homogeneous, dlt._T_from, self._K, self._K_inverse, self.m_D,
+            np.ascontiguousarray(uv_C, dtype=float))
+        _solved(found, H)
+        return H, sigma, Vt
+
+
+@njit(cache=True)
+def _euclidean_estimate(template: np.ndarray, homogeneous: np.ndarray, T_from: np.ndarray,
+                        K: np.ndarray, K_inverse: np.ndarray, m_D: np.ndarray, uv_C: np.ndarray
+                        ) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
+    """(what the DLT found, H, σ, Vᵀ) of PlaneHomography.estimate (compiled)."""
+    found, G = _dlt_solve(template, homogeneous, T_from, uv_C)
+    if found != _SOLVED:
+        return found, G, np.zeros(3), np.eye(3)
+    H = K_inverse @ G @ K
+    _, sigma, Vt = np.linalg.svd(H)
+    scale = 1.0 / sigma[1]
+    # The sign that makes H m_D point along m_C: Σᵢ (H m_Dᵢ) · m_Cᵢ > 0.
+    focal, c_u, c_v = K[0, 0], K[0, 2], K[1, 2]
+    alignment = 0.0
+    for i in range(len(uv_C)):
+        m_C = ((uv_C[i, 0] - c_u) * (1.0 / focal), (uv_C[i, 1] - c_v) * (1.0 / focal), 1.0)
+        for j in range(3):
+            alignment += (H[j, 0] * m_D[i, 0] + H[j, 1] * m_D[i, 1] + H[j, 2] * m_D[i, 2]
+                          ) * m_C[j]
+    if alignment < 0.0:
+        scale = -scale
+    return _SOLVED, H * scale, sigma * abs(scale), Vt
 
 
 def euclidean_homography(
@@ -154,81 +200,3 @@ def euclidean_homography(
     The sign makes H m_D point along m_C (positive depths), for the points given.
     """
     return PlaneHomography(uv_D, camera).estimate(uv_C)[0]
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    # np.cross costs several microseconds on 3-vectors; this is the same product.
-    (a1, a2, a3), (b1, b2, b3) = a.tolist(), b.tolist()
-    return np.array([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1])
-
-
-def _closest_rotation(M: np.ndarray) -> np.ndarray:
-    U, _, Vt = np.linalg.svd(M)
-    return U @ np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt))]) @ Vt
-
-
-def decompose_homography(
-    H: np.ndarray,
-    *,
-    normal_if_rotation: np.ndarray | None = None,
-    singular_values_and_Vt: tuple[np.ndarray, np.ndarray] | None = None,
-) -> list[HomographyDecomposition]:
-    """All decompositions H = R + t nᵀ of a unit-middle-singular-value H (Faugeras–Lustman).
-
-    Returns four candidates (two (R, t, n) and their (R, −t, −n) twins). When H is a pure
-    rotation within ``PURE_ROTATION_TOLERANCE`` (at the goal, or under a rotation about the
-    camera centre) the normal is undetermined: the one candidate is (closest rotation to H,
-    t = 0, ``normal_if_rotation`` or (0, 0, 1)), so the result stays continuous there.
-    ``singular_values_and_Vt`` may pass H's SVD when it is already known.
-    """
-    if singular_values_and_Vt is None:
-        _, sigma, Vt = np.linalg.svd(H)
-    else:
-        sigma, Vt = singular_values_and_Vt
-    sigma_1, _, sigma_3 = sigma.tolist()
-    if sigma_1 - sigma_3 < PURE_ROTATION_TOLERANCE:
-        n = np.array([0.0, 0.0, 1.0]) if normal_if_rotation is None else normal_if_rotation
-        return [HomographyDecomposition(_closest_rotation(H), np.zeros(3), n)]
-    if _det3(Vt) < 0.0:
-        Vt = -Vt  # V ∈ SO(3), so that the frames built below are rotations
-    v1, v2, v3 = Vt
-    s1, s3 = sigma_1 * sigma_1, sigma_3 * sigma_3
-    norm = math.sqrt(s1 - s3)
-    a, b = math.sqrt(max(1.0 - s3, 0.0)) / norm, math.sqrt(max(s1 - 1.0, 0.0)) / norm
-    candidates = []
-    Hv2 = H @ v2
-    for u in (a * v1 + b * v3, a * v1 - b * v3):
-        # R maps the orthonormal frame (v2, u, v2 × u) onto (Hv2, Hu, Hv2 × Hu).
-        Hu = H @ u
-        n = _cross(v2, u)
-        U = np.array([v2, u, n])
-        W = np.array([Hv2, Hu, _cross(Hv2, Hu)]).T
-        R = W @ U
-        t = (H - R) @ n
-        candidates.append(HomographyDecomposition(R, t, n))
-        candidates.append(HomographyDecomposition(R, -t, -n))
-    return candidates
-
-
-def in_front(candidate: HomographyDecomposition, m_D: np.ndarray) -> bool:
-    """The points-in-front test: n_Dᵀ m_D > 0 for every desired image ray m_D (N×3)."""
-    return bool(np.all(m_D @ candidate.n_D > 0.0))
-
-
-def select_decomposition(
-    candidates: list[HomographyDecomposition], m_D: np.ndarray, n_reference: np.ndarray
-) -> HomographyDecomposition:
-    """The candidate in front of the desired view whose normal is closest to n_reference.
-
-    Raises:
-        DegenerateGeometryError: (``point_behind_camera``) when no candidate passes the test.
-    """
-    normals = np.array([c.n_D for c in candidates])
-    valid = [c for c, ok in zip(candidates, np.all(m_D @ normals.T > 0.0, axis=0), strict=True)
-             if ok]
-    if not valid:
-        raise DegenerateGeometryError(
-            "homography: no decomposition puts the plane in front of the camera",
-            reason="point_behind_camera",
-        )
-    return max(valid, key=lambda c: float(c.n_D @ n_reference))

@@ -13,9 +13,8 @@ from drake_vs.estimation.homography import (
     HomographyDecomposition,
     HomographyEstimate,
     PlaneHomography,
-    decompose_homography,
-    select_decomposition,
 )
+from drake_vs.estimation.homography_decomposition import decompose_and_select
 
 
 class HomographyEstimator(LeafSystem):
@@ -74,10 +73,8 @@ class HomographyEstimator(LeafSystem):
         """The estimate for one image (2N,), choosing the normal closest to n_reference."""
         uv_C = check_image_points(image_points, self._count)[self._plane]
         H, sigma, Vt = self._homography.estimate(uv_C)
-        candidates = decompose_homography(H, normal_if_rotation=n_reference,
-                                          singular_values_and_Vt=(sigma, Vt))
         return HomographyEstimate(
-            H, select_decomposition(candidates, self._homography.m_D, n_reference))
+            H, decompose_and_select(H, sigma, Vt, self._homography.m_D, n_reference))
 
     def _calc_homography(self, context, output) -> None:
         n_reference = context.get_abstract_state(self._normal_state).get_value()

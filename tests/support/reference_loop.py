@@ -231,15 +231,23 @@ def simulate(
     convergence_px: float = 1.0,
     stop_at_convergence: bool = True,
     dense: bool = False,
+    law: Callable[..., np.ndarray] | None = None,
 ) -> dict[str, Any]:
-    """Integrate the closed loop of ``method`` on ``task``/``amount`` with RK45."""
-    if method not in LAWS:
-        raise ValueError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
+    """Integrate the closed loop of ``method`` on ``task``/``amount`` with RK45.
+
+    ``law``, if given, is the twist function ``law(X_WC, gain=...)`` to use instead of
+    ``LAWS[method]`` (``method`` then only names it); tests/support/reference_laws.py passes
+    its image-based laws so.
+    """
+    if law is None:
+        if method not in LAWS:
+            raise ValueError(f"unknown method {method!r}; valid: {', '.join(METHODS)}")
+        law = LAWS[method]
     X0 = initial_pose(task, amount)
     event = convergence_event(convergence_px, stop_at_convergence)
     already = mean_pixel_error(project_px(X0)) < convergence_px
     sol = solve_ivp(
-        closed_loop_rhs(LAWS[method], gain),
+        closed_loop_rhs(law, gain),
         (0.0, horizon),
         state_from_pose(X0),
         method="RK45",
