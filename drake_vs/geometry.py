@@ -133,6 +133,21 @@ def normalised_image_points(p_CP: np.ndarray) -> np.ndarray:
     return p_CP[:, :2] / p_CP[:, 2:3]
 
 
+@njit(cache=True)
+def normalised_pixels(image_points: np.ndarray, focal: float, c_u: float, c_v: float
+                      ) -> np.ndarray | None:
+    """Normalised image points (N×2) of pixels [u₁, v₁, …] (2N,): x = (u − c_u) / f,
+    y = (v − c_v) / f (docs/conventions.md), or None when one is not finite (compiled)."""
+    count = len(image_points) // 2
+    xy = np.empty((count, 2))
+    for i in range(count):
+        u, v = image_points[2 * i], image_points[2 * i + 1]
+        if not (np.isfinite(u) and np.isfinite(v)):
+            return None
+        xy[i, 0], xy[i, 1] = (u - c_u) * (1.0 / focal), (v - c_v) * (1.0 / focal)
+    return xy
+
+
 def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np.ndarray:
     """p_AP = R_AB p_BP + p_AB for N points given as rows (N×3)."""
     return p_BP @ R_AB.T + p_AB

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.pose_based import check_gain
 from drake_vs.estimation.fiore import check_image_points
+from drake_vs.geometry import normalised_pixels
 
 
 def desired_view(X_OD: RigidTransform, target: Target) -> tuple[np.ndarray, np.ndarray]:
@@ -18,21 +18,6 @@ def desired_view(X_OD: RigidTransform, target: Target) -> tuple[np.ndarray, np.n
     if np.any(p_DP[:, 2] <= 0.0):
         raise ValueError("the goal pose must see every target point in front of the camera")
     return p_DP[:, :2] / p_DP[:, 2:3], p_DP[:, 2]
-
-
-@njit(cache=True)
-def _normalised(image_points: np.ndarray, focal: float, c_u: float, c_v: float
-                ) -> np.ndarray | None:
-    """Normalised image points (N×2) of pixels [u₁, v₁, …] (2N,) (PinholeCamera.normalised),
-    or None when one is not finite (compiled)."""
-    count = len(image_points) // 2
-    xy = np.empty((count, 2))
-    for i in range(count):
-        u, v = image_points[2 * i], image_points[2 * i + 1]
-        if not (np.isfinite(u) and np.isfinite(v)):
-            return None
-        xy[i, 0], xy[i, 1] = (u - c_u) * (1.0 / focal), (v - c_v) * (1.0 / focal)
-    return xy
 
 
 class ImageBasedController(LeafSystem):
@@ -87,7 +72,7 @@ class ImageBasedController(LeafSystem):
 
     def _normalised_points(self, context) -> np.ndarray:
         image_points = self._image_points.Eval(context)
-        xy = _normalised(image_points, *self._intrinsics)
+        xy = normalised_pixels(image_points, *self._intrinsics)
         if xy is None:
             check_image_points(image_points, self.count)  # raises, naming the point
         return xy

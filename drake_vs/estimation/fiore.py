@@ -18,7 +18,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.geometry import DegenerateGeometryError
+from drake_vs.geometry import DegenerateGeometryError, normalised_pixels
 
 # Relative singular-value level below which a matrix is taken to have lost rank.
 RANK_TOLERANCE = 1e-9
@@ -214,11 +214,9 @@ def _image_rays(image_points: np.ndarray, focal: float, c_u: float, c_v: float
                 ) -> np.ndarray | None:
     """``image_rays`` of pixels [u₁, v₁, …] (2N,), or None when one is not finite
     (compiled)."""
-    count = len(image_points) // 2
-    rays = np.ones((count, 3))
-    for i in range(count):
-        u, v = image_points[2 * i], image_points[2 * i + 1]
-        if not (np.isfinite(u) and np.isfinite(v)):
-            return None
-        rays[i, 0], rays[i, 1] = (u - c_u) * (1.0 / focal), (v - c_v) * (1.0 / focal)
+    xy = normalised_pixels(image_points, focal, c_u, c_v)
+    if xy is None:
+        return None
+    rays = np.ones((len(xy), 3))
+    rays[:, :2] = xy
     return rays
