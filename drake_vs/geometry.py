@@ -155,12 +155,13 @@ def transform_points(R_AB: np.ndarray, p_AB: np.ndarray, p_BP: np.ndarray) -> np
 
 def stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
     """L (2N×6) of N points (xy N×2 normalised, depths Z (N,)), rows [L₁; L₂; …]."""
-    return _stacked_interaction_matrix(np.ascontiguousarray(xy, dtype=float),
+    return compiled_interaction_matrix(np.ascontiguousarray(xy, dtype=float),
                                        np.ascontiguousarray(Z, dtype=float))
 
 
 @njit(cache=True)
-def _stacked_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+def compiled_interaction_matrix(xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
+    """stacked_interaction_matrix of C-contiguous float arrays (compiled; for kernels)."""
     L = np.empty((2 * len(xy), 6))
     for i in range(len(xy)):
         x, y, inverse_Z = xy[i, 0], xy[i, 1], 1.0 / Z[i]
@@ -195,18 +196,24 @@ def solve_least_squares(A: np.ndarray, b: np.ndarray, *, what: str) -> np.ndarra
         DegenerateGeometryError: (``singular``) naming ``what`` when A is not finite or has
             rank below n: the run then ends as ``singular`` instead of integrating NaNs.
     """
-    rank, x = _solve_least_squares(np.ascontiguousarray(A, dtype=float),
+    rank, x = compiled_least_squares(np.ascontiguousarray(A, dtype=float),
                                    np.ascontiguousarray(b, dtype=float))
+    return full_rank_solution(rank, x, what=what)
+
+
+def full_rank_solution(rank: int, x: np.ndarray, *, what: str) -> np.ndarray:
+    """x, the solution that a compiled least squares (``compiled_least_squares``) found for a
+    Jacobian of len(x) columns at ``rank``; raises as ``solve_least_squares`` does."""
     if rank < 0:
         raise DegenerateGeometryError(f"{what} is not finite", reason="singular")
-    if rank < A.shape[1]:
-        raise DegenerateGeometryError(f"{what} lost rank ({rank} < {A.shape[1]})",
+    if rank < len(x):
+        raise DegenerateGeometryError(f"{what} lost rank ({rank} < {len(x)})",
                                       reason="singular")
     return x
 
 
 @njit(cache=True)
-def _solve_least_squares(A: np.ndarray, b: np.ndarray) -> tuple[int, np.ndarray]:
+def compiled_least_squares(A: np.ndarray, b: np.ndarray) -> tuple[int, np.ndarray]:
     """(rank of A, or −1 when A is not finite; A⁺ b when the rank is full) (compiled)."""
     if not np.all(np.isfinite(A)):
         return -1, np.zeros(A.shape[1])

@@ -11,12 +11,17 @@ with b linear in λ and v.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
-from drake_vs.geometry import solve_least_squares, stacked_interaction_matrix
+from drake_vs.geometry import (
+    compiled_interaction_matrix,
+    compiled_least_squares,
+    full_rank_solution,
+)
 
 
 def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
@@ -32,11 +37,22 @@ def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: n
     Raises:
         DegenerateGeometryError: (``singular``) when L_ω (2N×3) loses rank.
     """
-    L = stacked_interaction_matrix(xy, Z)
-    v = gain * np.asarray(p_CD, dtype=float)
-    target_rate = -gain * (xy - xy_star).ravel() - L[:, :3] @ v
-    w = solve_least_squares(L[:, 3:], target_rate, what="Deguchi's rotation Jacobian L_ω")
-    return np.concatenate([v, w])
+    rank, V_C = _deguchi_velocity(*(np.ascontiguousarray(a, dtype=float)
+                                    for a in (xy, Z, xy_star, p_CD)), float(gain))
+    full_rank_solution(rank, V_C[3:], what="Deguchi's rotation Jacobian L_ω")
+    return V_C
+
+
+@njit(cache=True)
+def _deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
+                      gain: float) -> tuple[int, np.ndarray]:
+    """(rank of L_ω, V_C) of deguchi_velocity (compiled): v = λ p_CD, then ω by least squares
+    on the image error's rate −λ (s − s*) − L_v v."""
+    L = compiled_interaction_matrix(xy, Z)
+    v = gain * p_CD
+    target_rate = -gain * (xy - xy_star).ravel() - np.ascontiguousarray(L[:, :3]) @ v
+    rank, w = compiled_least_squares(np.ascontiguousarray(L[:, 3:]), target_rate)
+    return rank, np.concatenate((v, w))
 
 
 def deguchi_error(xy: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray) -> np.ndarray:

@@ -10,11 +10,16 @@ decays so.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
-from drake_vs.geometry import solve_least_squares, stacked_interaction_matrix
+from drake_vs.geometry import (
+    compiled_interaction_matrix,
+    compiled_least_squares,
+    full_rank_solution,
+)
 
 DEPTH_MODES = ("current", "desired", "mean")
 
@@ -23,15 +28,39 @@ def ibvs_interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,
                             Z_star: np.ndarray, depth_mode: str) -> np.ndarray:
     """L̂ (2N×6): at the current points and depths ("current"), at the goal's ("desired"),
     or the mean of the two, ½ (L(s, Z) + L(s*, Z*)) ("mean", Malis 2004)."""
-    if depth_mode == "current":
-        return stacked_interaction_matrix(xy, Z)
-    if depth_mode == "desired":
-        return stacked_interaction_matrix(xy_star, Z_star)
-    if depth_mode == "mean":
-        return 0.5 * (stacked_interaction_matrix(xy, Z)
-                      + stacked_interaction_matrix(xy_star, Z_star))
-    raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
-                     + ", ".join(DEPTH_MODES))
+    return _interaction_matrix(*_contiguous(xy, Z, xy_star, Z_star), _mode(depth_mode))
+
+
+def _mode(depth_mode: str) -> int:
+    if depth_mode not in DEPTH_MODES:
+        raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
+                         + ", ".join(DEPTH_MODES))
+    return DEPTH_MODES.index(depth_mode)
+
+
+def _contiguous(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    return tuple(np.ascontiguousarray(array, dtype=float) for array in arrays)
+
+
+@njit(cache=True)
+def _interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,
+                        Z_star: np.ndarray, mode: int) -> np.ndarray:
+    """ibvs_interaction_matrix, the depth mode given by its index in DEPTH_MODES."""
+    if mode == 0:
+        return compiled_interaction_matrix(xy, Z)
+    if mode == 1:
+        return compiled_interaction_matrix(xy_star, Z_star)
+    return 0.5 * (compiled_interaction_matrix(xy, Z)
+                  + compiled_interaction_matrix(xy_star, Z_star))
+
+
+@njit(cache=True)
+def _ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np.ndarray,
+                   gain: float, mode: int) -> tuple[int, np.ndarray]:
+    """(rank of L̂, V_C = −λ L̂⁺ (s − s*)) (compiled; see ibvs_velocity)."""
+    L = _interaction_matrix(xy, Z, xy_star, Z_star, mode)
+    rank, V_C = compiled_least_squares(L, (xy - xy_star).ravel())
+    return rank, -gain * V_C
 
 
 def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np.ndarray,
@@ -47,9 +76,9 @@ def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np
     Raises:
         DegenerateGeometryError: (``singular``) when L̂ loses rank (e.g. collinear points).
     """
-    L = ibvs_interaction_matrix(xy, Z, xy_star, Z_star, depth_mode)
-    return -gain * solve_least_squares(L, (xy - xy_star).ravel(),
-                                       what="the IBVS interaction matrix")
+    rank, V_C = _ibvs_velocity(*_contiguous(xy, Z, xy_star, Z_star), float(gain),
+                               _mode(depth_mode))
+    return full_rank_solution(rank, V_C, what="the IBVS interaction matrix")
 
 
 def ibvs_error(xy: np.ndarray, xy_star: np.ndarray) -> np.ndarray:

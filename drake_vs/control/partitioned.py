@@ -20,14 +20,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.control.image_based import ImageBasedController
 from drake_vs.geometry import (
     DegenerateGeometryError,
-    solve_least_squares,
-    stacked_interaction_matrix,
+    compiled_interaction_matrix,
+    compiled_least_squares,
+    full_rank_solution,
 )
 
 XY_COLUMNS = [0, 1, 3, 4]  # v_x, v_y, ω_x, ω_y
@@ -95,11 +97,27 @@ def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gai
     angle_error = math.remainder(angle_error, 2.0 * math.pi)  # wrapped to [−π, π]
     w_z = gain * angle_error
     v_z = gain * float(np.mean(Z)) * 0.5 * math.log(area_star / area)  # ln(σ*/σ)
-    L = stacked_interaction_matrix(xy, Z)
-    rate = -gain * (xy - xy_star).ravel() - L[:, Z_COLUMNS] @ np.array([v_z, w_z])
-    v_x, v_y, w_x, w_y = solve_least_squares(
-        L[:, XY_COLUMNS], rate, what="the partitioned law's four-axis Jacobian").tolist()
-    return np.array([v_x, v_y, v_z, w_x, w_y, w_z])
+    rank, V_C = _xy_axes(np.ascontiguousarray(xy, dtype=float),
+                         np.ascontiguousarray(Z, dtype=float),
+                         np.ascontiguousarray(xy_star, dtype=float), gain, v_z, w_z)
+    full_rank_solution(rank, V_C[XY_COLUMNS],
+                       what="the partitioned law's four-axis Jacobian")
+    return V_C
+
+
+@njit(cache=True)
+def _xy_axes(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gain: float, v_z: float,
+             w_z: float) -> tuple[int, np.ndarray]:
+    """(rank of the four-axis Jacobian, V_C) given v_z and ω_z (compiled): v_x, v_y, ω_x, ω_y
+    by least squares on the image error's rate −λ (s − s*) − L_z (v_z, ω_z)."""
+    L = compiled_interaction_matrix(xy, Z)
+    L_z = np.empty((len(L), 2))
+    L_z[:, 0], L_z[:, 1] = L[:, 2], L[:, 5]
+    L_xy = np.empty((len(L), 4))
+    L_xy[:, 0], L_xy[:, 1], L_xy[:, 2], L_xy[:, 3] = L[:, 0], L[:, 1], L[:, 3], L[:, 4]
+    rate = -gain * (xy - xy_star).ravel() - L_z @ np.array([v_z, w_z])
+    rank, axes = compiled_least_squares(L_xy, rate)
+    return rank, np.array([axes[0], axes[1], v_z, axes[2], axes[3], w_z])
 
 
 class PartitionedController(ImageBasedController):
