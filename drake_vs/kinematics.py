@@ -132,6 +132,7 @@ class CameraKinematics(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives) -> None:
         state = context.get_continuous_state_vector().CopyToVector()
+        # (The compiled rate directly: both vectors come from Drake as float64 arrays.)
         rate = self.trial_stages.derivatives(
-            context, lambda: camera_state_rate(state, self._V_C.Eval(context)), 7)
+            context, lambda: _camera_state_rate(state, self._V_C.Eval(context)), 7)
         derivatives.get_mutable_vector().SetFromVector(rate)

@@ -37,8 +37,10 @@ def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: n
     Raises:
         DegenerateGeometryError: (``singular``) when L_ω (2N×3) loses rank.
     """
-    rank, V_C = _deguchi_velocity(*(np.ascontiguousarray(a, dtype=float)
-                                    for a in (xy, Z, xy_star, p_CD)), float(gain))
+    rank, V_C = _deguchi_velocity(
+        np.ascontiguousarray(xy, dtype=float), np.ascontiguousarray(Z, dtype=float),
+        np.ascontiguousarray(xy_star, dtype=float), np.ascontiguousarray(p_CD, dtype=float),
+        float(gain))
     full_rank_solution(rank, V_C[3:], what="Deguchi's rotation Jacobian L_ω")
     return V_C
 

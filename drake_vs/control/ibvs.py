@@ -76,8 +76,10 @@ def ibvs_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, Z_star: np
     Raises:
         DegenerateGeometryError: (``singular``) when L̂ loses rank (e.g. collinear points).
     """
-    rank, V_C = _ibvs_velocity(*_contiguous(xy, Z, xy_star, Z_star), float(gain),
-                               _mode(depth_mode))
+    rank, V_C = _ibvs_velocity(
+        np.ascontiguousarray(xy, dtype=float), np.ascontiguousarray(Z, dtype=float),
+        np.ascontiguousarray(xy_star, dtype=float), np.ascontiguousarray(Z_star, dtype=float),
+        float(gain), _mode(depth_mode))
     return full_rank_solution(rank, V_C, what="the IBVS interaction matrix")
 
 

@@ -84,9 +84,16 @@ def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
     """Write ``stem``.png and ``stem``.svg atomically, close the figure; the two paths."""
     paths = []
     with matplotlib.rc_context(FIGURE_RC):
+        # Lay out and measure once for both files: the tight bounding box, padded as
+        # bbox_inches="tight" pads it, and the layout then frozen (each would redraw).
+        figure.set_dpi(dpi)
+        figure.canvas.draw()
+        bbox = figure.get_tightbbox(figure.canvas.get_renderer()).padded(
+            matplotlib.rcParams["savefig.pad_inches"])
+        figure.set_layout_engine("none")
         for suffix in (".png", ".svg"):
             buffer = io.BytesIO()
-            figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches="tight",
+            figure.savefig(buffer, format=suffix[1:], dpi=dpi, bbox_inches=bbox,
                            metadata={"Date": None} if suffix == ".svg" else None)
             path = Path(stem).with_suffix(suffix)
             write_bytes_atomically(path, buffer.getvalue())
