@@ -27,7 +27,12 @@ from drake_vs.command_shaping import add_command_stages, check_adaptive_gain
 from drake_vs.config import Scenario
 from drake_vs.controllers import CONTROLLERS, goal_image_px
 from drake_vs.errors import ConfigError
-from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
+from drake_vs.estimation import (
+    FiorePoseEstimator,
+    HomographyEstimator,
+    RefinedPoseEstimator,
+    TruePoseEstimator,
+)
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.projection import CameraProjection
 from drake_vs.tasks import initial_pose
@@ -116,9 +121,9 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
             X_OD=scenario.goal_pose(), desired_image_points_px=s_star), "image_points"
     if name == "true":
         return TruePoseEstimator(X_WO=X_WO), "X_WC"
-    if name == "fiore":
-        return FiorePoseEstimator(camera=scenario.assumed_camera(),
-                                  target=scenario.target), "image_points"
+    if name in ("fiore", "refined"):
+        system = FiorePoseEstimator if name == "fiore" else RefinedPoseEstimator
+        return system(camera=scenario.assumed_camera(), target=scenario.target), "image_points"
     return HomographyEstimator(
         camera=scenario.assumed_camera(),
         desired_image_points=s_star,

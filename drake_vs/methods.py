@@ -48,13 +48,14 @@ def check_methods(names) -> None:
 
 
 METHODS: dict[str, MethodSpec] = {
-    "pbvs": MethodSpec("position-based visual servoing (docs/laws/pbvs.md)", ("fiore", "true")),
+    "pbvs": MethodSpec("position-based visual servoing (docs/laws/pbvs.md)",
+                       ("fiore", "true", "refined")),
     "shortest-path": MethodSpec("the paper's shortest-path law (docs/laws/shortest-path.md)",
-                                ("fiore", "true")),
+                                ("fiore", "true", "refined")),
     "hybrid": MethodSpec("the paper's hybrid homography law (docs/laws/hybrid.md)",
                          ("homography",)),
     "deguchi": MethodSpec("Deguchi (1998): shortest-path translation, image-Jacobian "
-                          "rotation (docs/laws/deguchi.md)", ("fiore", "true")),
+                          "rotation (docs/laws/deguchi.md)", ("fiore", "true", "refined")),
     "ibvs": MethodSpec("image-based visual servoing (docs/laws/ibvs.md)", ()),
     "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (docs/laws/two-and-half-d.md)",
                        ("homography",)),

@@ -28,7 +28,7 @@ ESTIMATOR_GROUP = "drake_vs.estimators"
 LAW_INPUTS = ("X_CO", "homography", "image_points", "depths")
 ESTIMATES = ("X_CO", "homography")
 # The built-in estimators that give each estimate.
-BUILT_IN_ESTIMATORS = {"X_CO": ("fiore", "true"), "homography": ("homography",)}
+BUILT_IN_ESTIMATORS = {"X_CO": ("fiore", "true", "refined"), "homography": ("homography",)}
 _PATH = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 
 

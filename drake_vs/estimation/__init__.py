@@ -9,9 +9,10 @@ from drake_vs.estimation.homography import (
 )
 from drake_vs.estimation.homography_decomposition import decompose_homography
 from drake_vs.estimation.homography_estimator import HomographyEstimator
+from drake_vs.estimation.refined import RefinedPoseEstimator, refined_pose
 from drake_vs.estimation.true_pose import TruePoseEstimator
 
-ESTIMATORS = ("true", "fiore", "homography", "none")
+ESTIMATORS = ("true", "fiore", "refined", "homography", "none")
 
 
 def check_target_for(estimator: str, target: Target) -> None:
@@ -19,7 +20,7 @@ def check_target_for(estimator: str, target: Target) -> None:
     if estimator not in ESTIMATORS:
         raise ValueError(f"unknown estimator {estimator!r}; choose one of: "
                          + ", ".join(ESTIMATORS))
-    if estimator == "fiore":
+    if estimator in ("fiore", "refined"):
         model_null_space(target.p_OP)
     elif estimator == "homography":
         target.plane_points()
@@ -31,9 +32,11 @@ __all__ = [
     "HomographyDecomposition",
     "HomographyEstimate",
     "HomographyEstimator",
+    "RefinedPoseEstimator",
     "TruePoseEstimator",
     "check_target_for",
     "decompose_homography",
     "euclidean_homography",
     "fiore_pose",
+    "refined_pose",
 ]
