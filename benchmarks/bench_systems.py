@@ -23,7 +23,12 @@ from drake_vs.control import (
     ShortestPathController,
     TwoAndHalfDController,
 )
-from drake_vs.estimation import FiorePoseEstimator, HomographyEstimator, TruePoseEstimator
+from drake_vs.estimation import (
+    FiorePoseEstimator,
+    HomographyEstimator,
+    RefinedPoseEstimator,
+    TruePoseEstimator,
+)
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.projection import CameraProjection, points_in_camera, project
 
@@ -97,6 +102,11 @@ def main() -> None:
         ("TruePoseEstimator.X_CO", TruePoseEstimator(), AbstractValue.Make(X_WC), "X_CO"),
         ("FiorePoseEstimator.X_CO", FiorePoseEstimator(camera=CAMERA, target=TARGET), uv,
          "X_CO"),
+        ("RefinedPoseEstimator.X_CO (exact image)",
+         RefinedPoseEstimator(camera=CAMERA, target=TARGET), uv, "X_CO"),
+        ("RefinedPoseEstimator.X_CO (0.5 px noise)",
+         RefinedPoseEstimator(camera=CAMERA, target=TARGET),
+         uv + np.random.default_rng(0).normal(0.0, 0.5, len(uv)), "X_CO"),
         ("HomographyEstimator.homography", homography, uv, "homography"),
         ("PbvsController.V_C", PbvsController(X_OD=X_OD), AbstractValue.Make(X_WC.inverse()),
          "V_C"),
