@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
-from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.estimation.fiore import FioreModel, _image_rays, check_image_points
+from drake_vs.camera import PinholeCamera
+from drake_vs.estimation.fiore import (
+    FioreModel,
+    FiorePoseEstimator,
+    _image_rays,
+    check_image_points,
+)
 from drake_vs.geometry import DegenerateGeometryError
 
 # Levenberg–Marquardt: at most this many iterations, stopping when a step changes the pose
@@ -127,36 +130,14 @@ def refined_pose(p_OP: np.ndarray, uv: np.ndarray, camera: PinholeCamera,
     return R, p
 
 
-class RefinedPoseEstimator(LeafSystem):
+class RefinedPoseEstimator(FiorePoseEstimator):
     """Estimates X_CO by Fiore's method refined on the reprojection error (docs/estimators.md).
 
-    Ports:
-
-    - input ``image_points``: vector 2N, pixels [u₁, v₁, …, u_N, v_N].
-    - output ``X_CO``: abstract RigidTransform, the estimated pose of the target in C.
-
-    Args:
-        camera: the intrinsics that map the pose to pixels (the assumed ones).
-        target: the model points (≥ 6 non-coplanar, or ≥ 4 coplanar).
-
-    Raises:
-        ValueError: at construction, for a target that cannot determine a pose.
+    Ports, arguments and errors as FiorePoseEstimator's (its ``camera``: the assumed
+    intrinsics, which map the pose to pixels here).
     """
 
-    def __init__(self, *, camera: PinholeCamera, target: Target) -> None:
-        super().__init__()
-        self._camera = camera
-        self._p_OP = np.ascontiguousarray(target.p_OP, dtype=float)
-        self._model = FioreModel(self._p_OP)
-        self._image_points = self.DeclareVectorInputPort("image_points", 2 * len(self._p_OP))
-        self.DeclareAbstractOutputPort(
-            "X_CO",
-            lambda: AbstractValue.Make(RigidTransform()),
-            self._calc_X_CO,
-            prerequisites_of_calc={self._image_points.ticket()},
-        )
-
     def _calc_X_CO(self, context, output) -> None:
-        R_CO, p_CO = refined_pose(self._p_OP, self._image_points.Eval(context), self._camera,
-                                  self._model)
+        R_CO, p_CO = refined_pose(self._model.p_OP, self._image_points.Eval(context),
+                                  self._camera, self._model)
         output.set_value(RigidTransform(RotationMatrix(R_CO), p_CO))
