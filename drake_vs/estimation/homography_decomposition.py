@@ -125,18 +125,38 @@ def select_decomposition(
     return candidates[chosen]
 
 
+@njit(cache=True)
+def decompose_with_normal(H: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t) of H ≈ R + t nᵀ for a given unit normal n: R ∈ SO(3) the closest rotation to
+    H (I − n nᵀ) on the plane's directions (Procrustes), and t = (H − R) n (compiled).
+
+    Exact when n is the plane's normal, and continuous as t → 0, where it gives the rotation
+    H itself: the decomposition to fall back on when Faugeras–Lustman's candidates, whose
+    normals come from H's singular vectors, are undetermined (H near a rotation under noise).
+    """
+    P = np.eye(3) - np.outer(n, n)
+    R = _closest_rotation(H @ P)
+    return R, (H - R) @ n
+
+
 def decompose_and_select(H: np.ndarray, sigma: np.ndarray, Vt: np.ndarray, m_D: np.ndarray,
                          n_reference: np.ndarray) -> HomographyDecomposition:
     """``select_decomposition(decompose_homography(H, normal_if_rotation=n_reference,
-    singular_values_and_Vt=(σ, Vᵀ)), m_D, n_reference)``, in compiled steps.
+    singular_values_and_Vt=(σ, Vᵀ)), m_D, n_reference)``, in compiled steps; when no
+    candidate puts the plane in front (near a pure rotation under noise), the decomposition
+    with the normal n_reference (``decompose_with_normal``).
 
     Raises:
-        DegenerateGeometryError: (``point_behind_camera``) when no candidate passes the test.
+        DegenerateGeometryError: (``point_behind_camera``) when n_reference itself does not put
+            the plane in front.
     """
     Rs, ts, ns = _decompose(H, sigma, Vt)
     if len(Rs) == 1:
         ns = n_reference.reshape(1, 3)
     chosen = _choose(ns, m_D, n_reference)
-    if chosen < 0:
+    if chosen >= 0:
+        return HomographyDecomposition(Rs[chosen], ts[chosen], ns[chosen].copy())
+    if not np.all(m_D @ n_reference > 0.0):
         raise _none_in_front()
-    return HomographyDecomposition(Rs[chosen], ts[chosen], ns[chosen].copy())
+    R, t = decompose_with_normal(np.ascontiguousarray(H, dtype=float), n_reference)
+    return HomographyDecomposition(R, t, n_reference.copy())
