@@ -46,11 +46,6 @@ def model_null_space(p_OP: np.ndarray) -> tuple[np.ndarray, int]:
     return Vt[rank:].T, rank
 
 
-def _det3(R: np.ndarray) -> float:
-    (a, b, c), (d, e, f), (g, h, i) = R.tolist()
-    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-
-
 def absolute_orientation(P: np.ndarray, Q: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     """Least-squares c, R, t with Qᵢ ≈ c R Pᵢ + t (Umeyama 1991); P, Q are N×3.
 
