@@ -4,11 +4,11 @@ Run:  python benchmarks/bench_runs.py [--repeats 7]
 
 For each law, estimator and task it reports the median wall time of ``run_task`` (diagram
 build, simulation, metrics), of the simulation alone, the integrator's steps and derivative
-evaluations, µs per derivative evaluation, and the ratio to ``tests/support/reference_loop.py``
+evaluations, µs per derivative evaluation, and the ratio to ``tests/support/reference_laws.py``
 (the same closed loop on the true pose in plain numpy, solved by scipy's RK45 with the same
-tolerances) timed in the same process. The hybrid law is compared with the reference loop of
-the shortest-path law, which it equals on exact data; the comparison laws have no reference
-loop.
+tolerances) timed in the same process. The hybrid and 2.5-D laws are compared with the plain
+loop of the shortest-path law, which the hybrid law equals on exact data. For ratios that a
+drifting machine does not bias, use ``bench_speed.py`` (paired runs).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from support import reference_loop
+from support import reference_laws
 
 from drake_vs import run_task
 
@@ -39,10 +39,10 @@ VARIANTS = [
     ("shortest-path", "true", "shortest-path"),
     ("shortest-path", "fiore", "shortest-path"),
     ("hybrid", "homography", "shortest-path"),
-    ("deguchi", "fiore", None),
-    ("ibvs", "none", None),
-    ("2.5d", "homography", None),
-    ("partitioned", "none", None),
+    ("deguchi", "fiore", "deguchi"),
+    ("ibvs", "none", "ibvs"),
+    ("2.5d", "homography", "shortest-path"),
+    ("partitioned", "none", "partitioned"),
 ]
 
 
@@ -76,17 +76,14 @@ def main() -> None:
                 for _ in range(args.repeats)
             )
             evals = result.derivative_evaluations
-            scipy_cells = "— | — | —"
-            if reference_law is not None:
-                scipy_s, reference = median_time(
-                    reference_loop.simulate, reference_law, task, amount, repeats=args.repeats
-                )
-                scipy_cells = (f"{scipy_s * 1e3:.1f} | {reference['nfev']} "
-                               f"| {drake_s / scipy_s:.2f}")
+            scipy_s, reference = median_time(
+                reference_laws.simulate, reference_law, task, amount, repeats=args.repeats
+            )
             print(
                 f"| {method} | {estimator} | {task} | {amount:g} | {drake_s * 1e3:.1f} "
                 f"| {sim_s * 1e3:.1f} | {result.integrator_steps} | {evals} "
-                f"| {sim_s / evals * 1e6:.0f} | {scipy_cells} | "
+                f"| {sim_s / evals * 1e6:.0f} | {scipy_s * 1e3:.1f} | {reference['nfev']} "
+                f"| {drake_s / scipy_s:.2f} | "
                 f"{result.metrics.termination} |"
             )
 

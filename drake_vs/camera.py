@@ -51,6 +51,11 @@ class PinholeCamera:
             raise ValueError(f"camera: unknown image_plane {self.image_plane!r}; choose one of: "
                              + ", ".join(IMAGE_PLANES))
 
+    def pinhole_parameters(self) -> tuple[float, float, float]:
+        """(f, c_u, c_v) as floats: what the compiled kernels take for the intrinsics."""
+        c_u, c_v = self.principal_point_px
+        return float(self.focal_px), float(c_u), float(c_v)
+
     @property
     def K(self) -> np.ndarray:
         """The 3×3 camera matrix."""

@@ -77,14 +77,17 @@ def rotation_from_quaternion(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a quaternion (w, x, y, z), normalised first (any non-zero norm)."""
     w, x, y, z = q.tolist()
     scale = 1.0 / math.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w * scale, x * scale, y * scale, z * scale
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    return rotation_of_unit_quaternion(w * scale, x * scale, y * scale, z * scale)
+
+
+@njit(cache=True)
+def rotation_of_unit_quaternion(w: float, x: float, y: float, z: float) -> np.ndarray:
+    """The rotation matrix of a unit quaternion (w, x, y, z) (compiled; for kernels)."""
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
 
 
 def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
@@ -100,18 +103,17 @@ def rotations_from_quaternions(q: np.ndarray) -> np.ndarray:
     )
 
 
+@njit(cache=True)
 def quaternion_rate(q: np.ndarray, w_C: np.ndarray) -> np.ndarray:
-    """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (Ṙ_WC = R_WC [ω]×)."""
-    qw, qx, qy, qz = q.tolist()
-    wx, wy, wz = w_C.tolist()
-    return 0.5 * np.array(
-        [
-            -qx * wx - qy * wy - qz * wz,
-            qw * wx + qy * wz - qz * wy,
-            qw * wy - qx * wz + qz * wx,
-            qw * wz + qx * wy - qy * wx,
-        ]
-    )
+    """q̇ = ½ q ⊗ (0, ω) for a body-frame angular velocity ω (Ṙ_WC = R_WC [ω]×) (compiled)."""
+    qw, qx, qy, qz = q[0], q[1], q[2], q[3]
+    wx, wy, wz = w_C[0], w_C[1], w_C[2]
+    return 0.5 * np.array([
+        -qx * wx - qy * wy - qz * wz,
+        qw * wx + qy * wz - qz * wy,
+        qw * wy - qx * wz + qz * wx,
+        qw * wz + qx * wy - qy * wx,
+    ])
 
 
 def interaction_matrix(x: float, y: float, Z: float) -> np.ndarray:

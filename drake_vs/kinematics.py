@@ -8,7 +8,11 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
-from drake_vs.geometry import DegenerateGeometryError
+from drake_vs.geometry import (
+    DegenerateGeometryError,
+    quaternion_rate,
+    rotation_of_unit_quaternion,
+)
 from drake_vs.trial_stages import TrialStages
 
 
@@ -44,17 +48,7 @@ def _rotation_of_state(state: np.ndarray) -> np.ndarray | None:
     if not norm < np.inf:
         w, x, y, z = w / largest, x / largest, y / largest, z / largest
         norm = np.sqrt(w * w + x * x + y * y + z * z)
-    return _rotation(w / norm, x / norm, y / norm, z / norm)
-
-
-@njit(cache=True)
-def _rotation(w: float, x: float, y: float, z: float) -> np.ndarray:
-    """The rotation matrix of a unit quaternion (w, x, y, z)."""
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    return rotation_of_unit_quaternion(w / norm, x / norm, y / norm, z / norm)
 
 
 def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
@@ -70,14 +64,11 @@ def camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
 @njit(cache=True)
 def _camera_state_rate(state: np.ndarray, V_C: np.ndarray) -> np.ndarray:
     qw, qx, qy, qz = state[0], state[1], state[2], state[3]
-    wx, wy, wz = V_C[3], V_C[4], V_C[5]
-    rate = np.empty(7)
-    rate[0] = 0.5 * (-qx * wx - qy * wy - qz * wz)
-    rate[1] = 0.5 * (qw * wx + qy * wz - qz * wy)
-    rate[2] = 0.5 * (qw * wy - qx * wz + qz * wx)
-    rate[3] = 0.5 * (qw * wz + qx * wy - qy * wx)
     scale = 1.0 / np.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
-    rate[4:7] = _rotation(qw * scale, qx * scale, qy * scale, qz * scale) @ V_C[:3]
+    rate = np.empty(7)
+    rate[:4] = quaternion_rate(state[:4], V_C[3:6])
+    rate[4:7] = rotation_of_unit_quaternion(qw * scale, qx * scale, qy * scale,
+                                            qz * scale) @ V_C[:3]
     return rate
 
 

@@ -11,7 +11,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.geometry import normalised_image_points, transform_points
+from drake_vs.geometry import transform_points
 
 # Frames of noise drawn at a time; block b comes from the generator seeded by (seed, b), so a
 # frame's noise depends only on the seed and the frame's index.
@@ -29,13 +29,25 @@ def project(camera: PinholeCamera, p_CP: np.ndarray) -> np.ndarray:
     Points at or behind the camera (Z <= 0) have no image; their rows are NaN, and callers
     treat them as the ``point_behind_camera`` termination.
     """
-    Z = p_CP[:, 2]
-    if Z.min() > 0.0:
-        return camera.pixels(normalised_image_points(p_CP))
-    uv = np.full((len(p_CP), 2), np.nan)
-    front = Z > 0.0
-    uv[front] = camera.pixels(normalised_image_points(p_CP[front]))
-    return uv
+    uv, _ = pixels_and_depths(np.ascontiguousarray(p_CP, dtype=float),
+                              *camera.pinhole_parameters())
+    return uv.reshape(-1, 2)
+
+
+@njit(cache=True)
+def pixels_and_depths(p_CP: np.ndarray, focal: float, c_u: float, c_v: float
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """(pixels [u₁, v₁, …] (2N,), depths Z (N,)) of points p_CP (N×3) in the camera frame:
+    u = f X/Z + c_u, v = f Y/Z + c_v, NaN at or behind the camera (compiled; ``project``)."""
+    count = len(p_CP)
+    uv, Z = np.empty(2 * count), p_CP[:, 2].copy()
+    for i in range(count):
+        if Z[i] > 0.0:
+            uv[2 * i] = p_CP[i, 0] / Z[i] * focal + c_u
+            uv[2 * i + 1] = p_CP[i, 1] / Z[i] * focal + c_v
+        else:
+            uv[2 * i], uv[2 * i + 1] = np.nan, np.nan
+    return uv, Z
 
 
 def points_in_cameras(R_WC: np.ndarray, p_WC: np.ndarray, p_WP: np.ndarray) -> np.ndarray:
@@ -54,20 +66,13 @@ def project_many(camera: PinholeCamera, p_CP: np.ndarray) -> np.ndarray:
 @njit(cache=True)
 def _image_and_depths(R_CO: np.ndarray, p_CO: np.ndarray, p_OP: np.ndarray, focal: float,
                       c_u: float, c_v: float) -> tuple[np.ndarray, np.ndarray]:
-    """(pixels (2N,), depths (N,)) of the points p_OP seen from a camera at X_CO: ``project``
-    of ``points_in_camera``, NaN pixels at or behind the camera (compiled)."""
-    count = len(p_OP)
-    uv, Z = np.empty(2 * count), np.empty(count)
-    for i in range(count):
+    """``pixels_and_depths`` of the points p_OP seen from a camera at X_CO (compiled)."""
+    p_CP = np.empty((len(p_OP), 3))
+    for i in range(len(p_OP)):
         a, b, c = p_OP[i, 0], p_OP[i, 1], p_OP[i, 2]
-        X = R_CO[0, 0] * a + R_CO[0, 1] * b + R_CO[0, 2] * c + p_CO[0]
-        Y = R_CO[1, 0] * a + R_CO[1, 1] * b + R_CO[1, 2] * c + p_CO[1]
-        Z[i] = R_CO[2, 0] * a + R_CO[2, 1] * b + R_CO[2, 2] * c + p_CO[2]
-        if Z[i] > 0.0:
-            uv[2 * i], uv[2 * i + 1] = X / Z[i] * focal + c_u, Y / Z[i] * focal + c_v
-        else:
-            uv[2 * i], uv[2 * i + 1] = np.nan, np.nan
-    return uv, Z
+        for j in range(3):
+            p_CP[i, j] = R_CO[j, 0] * a + R_CO[j, 1] * b + R_CO[j, 2] * c + p_CO[j]
+    return pixels_and_depths(p_CP, focal, c_u, c_v)
 
 
 class _FrameNoise:
@@ -141,7 +146,7 @@ class CameraProjection(LeafSystem):
             raise ValueError("pixel noise needs a frame period (frame_period_s): noise drawn "
                              "at every derivative evaluation would stall the integrator")
         self._period = frame_period_s
-        self._intrinsics = (float(camera.focal_px), *map(float, camera.principal_point_px))
+        self._intrinsics = camera.pinhole_parameters()
         self._last_key: bytes | None = None
         self._last_image = (np.zeros(2 * n), np.zeros(n))
         self._noise = _FrameNoise(noise_std_px, noise_seed, 2 * n) if noise_std_px else None

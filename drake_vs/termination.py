@@ -13,17 +13,25 @@ from drake_vs.arm.setup import outside_limits
 from drake_vs.camera import PinholeCamera
 from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop
-from drake_vs.geometry import DegenerateGeometryError, rotation_from_quaternion
-from drake_vs.projection import project
+from drake_vs.geometry import DegenerateGeometryError, rotation_of_unit_quaternion
+from drake_vs.projection import pixels_and_depths
 from drake_vs.trial_stages import law_error
 
 
 def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
     """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
-    R_WC = rotation_from_quaternion(state[:4])
-    p_CP = (p_WP - state[4:7]) @ R_WC
-    return project(camera, p_CP).ravel(), p_CP[:, 2]
+    return _ideal_image(np.ascontiguousarray(state, dtype=float),
+                        np.ascontiguousarray(p_WP, dtype=float), *camera.pinhole_parameters())
+
+
+@njit(cache=True)
+def _ideal_image(state: np.ndarray, p_WP: np.ndarray, focal: float, c_u: float, c_v: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    w, x, y, z = state[0], state[1], state[2], state[3]
+    scale = 1.0 / np.sqrt(w * w + x * x + y * y + z * z)
+    R_WC = rotation_of_unit_quaternion(w * scale, x * scale, y * scale, z * scale)
+    return pixels_and_depths((p_WP - state[4:7]) @ R_WC, focal, c_u, c_v)
 
 
 # What _first_problem found, in the order checked.
@@ -39,30 +47,21 @@ def _first_problem(state: np.ndarray, p_WP: np.ndarray, p_WO: np.ndarray, max_di
     [q_WC, p_WC] meets, in the order of Termination.check: a non-finite state, the camera
     beyond max_distance (value: its distance), a point at or behind the camera (index, its
     depth), a point outside the finite image, a mean pixel error below convergence_px
-    (compiled; the projection of ideal_image)."""
+    (compiled)."""
     if not np.all(np.isfinite(state)):
         return _NOT_FINITE, -1, 0.0
     p_WC = state[4:7]
     distance = np.sqrt(np.sum((p_WC - p_WO) ** 2))
     if distance > max_distance:
         return _TOO_FAR, -1, distance
-    w, x, y, z = state[0], state[1], state[2], state[3]
-    scale = 1.0 / np.sqrt(w * w + x * x + y * y + z * z)
-    w, x, y, z = w * scale, x * scale, y * scale, z * scale
-    R_WC = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
-    p_CP = (p_WP - p_WC) @ R_WC
-    nearest = np.argmin(p_CP[:, 2])
-    if p_CP[nearest, 2] <= 0.0:
-        return _BEHIND, nearest, p_CP[nearest, 2]
+    image_points, depths = _ideal_image(state, p_WP, focal, c_u, c_v)
+    nearest = np.argmin(depths)
+    if depths[nearest] <= 0.0:
+        return _BEHIND, nearest, depths[nearest]
     count = len(p_WP)
     inside, error_sum = True, 0.0
     for i in range(count):
-        u = p_CP[i, 0] / p_CP[i, 2] * focal + c_u
-        v = p_CP[i, 1] / p_CP[i, 2] * focal + c_v
+        u, v = image_points[2 * i], image_points[2 * i + 1]
         inside = inside and 0.0 <= u <= width and 0.0 <= v <= height
         du, dv = u - s_star[2 * i], v - s_star[2 * i + 1]
         error_sum += np.sqrt(du * du + dv * dv)
@@ -105,8 +104,7 @@ class Termination:
         self._p_WP = np.ascontiguousarray(X_WO.multiply(scenario.target.p_OP.T).T)
         self._p_WO = X_WO.translation()
         camera = scenario.camera
-        self._intrinsics = tuple(float(value) for value in (
-            camera.focal_px, *camera.principal_point_px, *camera.image_size_px))
+        self._intrinsics = (*camera.pinhole_parameters(), *map(float, camera.image_size_px))
         self._max_distance = scenario.divergence_factor * np.linalg.norm(
             loop.X_WD.translation() - self._p_WO
         )

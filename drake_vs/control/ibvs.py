@@ -28,7 +28,10 @@ def ibvs_interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,
                             Z_star: np.ndarray, depth_mode: str) -> np.ndarray:
     """L̂ (2N×6): at the current points and depths ("current"), at the goal's ("desired"),
     or the mean of the two, ½ (L(s, Z) + L(s*, Z*)) ("mean", Malis 2004)."""
-    return _interaction_matrix(*_contiguous(xy, Z, xy_star, Z_star), _mode(depth_mode))
+    return _interaction_matrix(
+        np.ascontiguousarray(xy, dtype=float), np.ascontiguousarray(Z, dtype=float),
+        np.ascontiguousarray(xy_star, dtype=float), np.ascontiguousarray(Z_star, dtype=float),
+        _mode(depth_mode))
 
 
 def _mode(depth_mode: str) -> int:
@@ -36,10 +39,6 @@ def _mode(depth_mode: str) -> int:
         raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
                          + ", ".join(DEPTH_MODES))
     return DEPTH_MODES.index(depth_mode)
-
-
-def _contiguous(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
-    return tuple(np.ascontiguousarray(array, dtype=float) for array in arrays)
 
 
 @njit(cache=True)
@@ -104,9 +103,7 @@ class IbvsController(ImageBasedController):
                  camera: PinholeCamera | None = None, target: Target | None = None,
                  desired_image_points_px: np.ndarray | None = None,
                  depth_mode: str = "current") -> None:
-        if depth_mode not in DEPTH_MODES:
-            raise ValueError(f"unknown depth mode {depth_mode!r}; choose one of: "
-                             + ", ".join(DEPTH_MODES))
+        _mode(depth_mode)  # refuses an unknown one
         super().__init__(X_OD=X_OD, gain=gain, camera=camera, target=target,
                          desired_image_points_px=desired_image_points_px)
         self.depth_mode = depth_mode

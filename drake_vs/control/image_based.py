@@ -60,8 +60,7 @@ class ImageBasedController(LeafSystem):
             self.xy_star = self._camera.normalised(
                 np.asarray(desired_image_points_px, dtype=float).reshape(-1, 2))
         self.count = len(self.Z_star)
-        self._intrinsics = (float(self._camera.focal_px),
-                            *map(float, self._camera.principal_point_px))
+        self._intrinsics = self._camera.pinhole_parameters()
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self.count)
         self._depths = self.DeclareVectorInputPort("depths", self.count)
         self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,

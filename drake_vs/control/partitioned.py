@@ -32,8 +32,8 @@ from drake_vs.geometry import (
     full_rank_solution,
 )
 
-XY_COLUMNS = [0, 1, 3, 4]  # v_x, v_y, ω_x, ω_y
-Z_COLUMNS = [2, 5]  # v_z, ω_z
+XY_COLUMNS = (0, 1, 3, 4)  # v_x, v_y, ω_x, ω_y
+Z_COLUMNS = (2, 5)  # v_z, ω_z
 
 
 def polygon_area(xy: np.ndarray) -> float:
@@ -100,7 +100,7 @@ def partitioned_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gai
     rank, V_C = _xy_axes(np.ascontiguousarray(xy, dtype=float),
                          np.ascontiguousarray(Z, dtype=float),
                          np.ascontiguousarray(xy_star, dtype=float), gain, v_z, w_z)
-    full_rank_solution(rank, V_C[XY_COLUMNS],
+    full_rank_solution(rank, V_C[list(XY_COLUMNS)],
                        what="the partitioned law's four-axis Jacobian")
     return V_C
 
@@ -111,13 +111,18 @@ def _xy_axes(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, gain: float, v_
     """(rank of the four-axis Jacobian, V_C) given v_z and ω_z (compiled): v_x, v_y, ω_x, ω_y
     by least squares on the image error's rate −λ (s − s*) − L_z (v_z, ω_z)."""
     L = compiled_interaction_matrix(xy, Z)
-    L_z = np.empty((len(L), 2))
-    L_z[:, 0], L_z[:, 1] = L[:, 2], L[:, 5]
-    L_xy = np.empty((len(L), 4))
-    L_xy[:, 0], L_xy[:, 1], L_xy[:, 2], L_xy[:, 3] = L[:, 0], L[:, 1], L[:, 3], L[:, 4]
+    L_xy, L_z = np.empty((len(L), 4)), np.empty((len(L), 2))
+    for k, column in enumerate(XY_COLUMNS):
+        L_xy[:, k] = L[:, column]
+    for k, column in enumerate(Z_COLUMNS):
+        L_z[:, k] = L[:, column]
     rate = -gain * (xy - xy_star).ravel() - L_z @ np.array([v_z, w_z])
     rank, axes = compiled_least_squares(L_xy, rate)
-    return rank, np.array([axes[0], axes[1], v_z, axes[2], axes[3], w_z])
+    V_C = np.empty(6)
+    for k, column in enumerate(XY_COLUMNS):
+        V_C[column] = axes[k]
+    V_C[Z_COLUMNS[0]], V_C[Z_COLUMNS[1]] = v_z, w_z
+    return rank, V_C
 
 
 class PartitionedController(ImageBasedController):

@@ -186,7 +186,7 @@ class FiorePoseEstimator(LeafSystem):
         self._camera = camera
         self._model = FioreModel(target.p_OP)
         self._count = len(target.p_OP)
-        self._intrinsics = (float(camera.focal_px), *map(float, camera.principal_point_px))
+        self._intrinsics = camera.pinhole_parameters()
         self._image_points = self.DeclareVectorInputPort("image_points", 2 * self._count)
         self.DeclareAbstractOutputPort(
             "X_CO",

@@ -39,14 +39,15 @@ class HomographyEstimate:
     decomposition: HomographyDecomposition
 
 
+@njit(cache=True)
 def _hartley(points: np.ndarray) -> tuple[float, np.ndarray]:
     """(s, mean): the similarity x ↦ s (x − mean) that moves points (N×2) to zero mean and
-    mean distance √2 (Hartley's normalisation)."""
+    mean distance √2 (Hartley's normalisation); s = 0 when the points coincide (compiled)."""
     mean = points.sum(axis=0) * (1.0 / len(points))
     centred = points - mean
-    spread = float(np.sqrt((centred * centred).sum(axis=1)).mean())
+    spread = np.sqrt((centred * centred).sum(axis=1)).mean()
     if not spread > 0.0:
-        raise DegenerateGeometryError("homography: the image points coincide", reason="singular")
+        return 0.0, mean
     return np.sqrt(2.0) / spread, mean
 
 
@@ -60,13 +61,10 @@ def _dlt_solve(template: np.ndarray, homogeneous: np.ndarray, T_from: np.ndarray
     """(what it found, G in pixels): the normalised DLT's rows for ``uv_to``, their null
     vector, and the normalisations undone (compiled; see NormalisedDLT)."""
     count = len(uv_to)
-    mean = uv_to.sum(axis=0) * (1.0 / count)
-    centred = uv_to - mean
-    spread = np.sqrt((centred * centred).sum(axis=1)).mean()
-    if not spread > 0.0:
+    s_to, mean = _hartley(uv_to)
+    if s_to == 0.0:
         return _COINCIDENT, np.eye(3)
-    s_to = np.sqrt(2.0) / spread
-    b = s_to * centred
+    b = s_to * (uv_to - mean)
     rows = template.copy()
     for i in range(count):
         for j in range(3):
@@ -107,7 +105,9 @@ class NormalisedDLT:
             raise DegenerateGeometryError(
                 f"homography: needs at least 4 coplanar points, got {count}", reason="singular"
             )
-        s_from, mean_from = _hartley(uv_from)
+        s_from, mean_from = _hartley(np.ascontiguousarray(uv_from, dtype=float))
+        if s_from == 0.0:
+            _solved(_COINCIDENT, np.eye(3))  # raises
         homogeneous = np.ones((count, 3))
         homogeneous[:, :2] = s_from * (uv_from - mean_from)
         self._homogeneous = homogeneous

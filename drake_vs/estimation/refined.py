@@ -116,7 +116,7 @@ def refined_pose(p_OP: np.ndarray, uv: np.ndarray, camera: PinholeCamera,
     p_OP = np.ascontiguousarray(p_OP, dtype=float)
     model = model if model is not None else FioreModel(p_OP)
     image_points = np.ascontiguousarray(uv, dtype=float).reshape(-1)
-    intrinsics = (float(camera.focal_px), *map(float, camera.principal_point_px))
+    intrinsics = camera.pinhole_parameters()
     rays = _image_rays(image_points, *intrinsics)
     if rays is None:
         check_image_points(image_points, len(p_OP))  # raises, naming the point
