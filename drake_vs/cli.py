@@ -259,18 +259,33 @@ def main(argv: list[str] | None = None) -> int:
                    "laws": _command_laws}[args.command]
         try:
             return command(args)
-        except BrokenPipeError:  # the reader of the output has gone (drake-vs laws | head)
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            return 1
-        except (ConfigError, RenderError, OSError) as error:
-            print(f"drake-vs: error: {error}", file=sys.stderr)
-            return 2
+        except Exception as error:
+            if _interrupted(error):  # an error raised while an interrupt was being handled
+                raise KeyboardInterrupt from None
+            if isinstance(error, BrokenPipeError):  # the reader has gone (drake-vs laws | head)
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+                return 1
+            if isinstance(error, ConfigError | RenderError | OSError):
+                print(f"drake-vs: error: {error}", file=sys.stderr)
+                return 2
+            raise
     except KeyboardInterrupt:  # every file is written atomically: nothing is half-written
         import signal
 
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this ends
         print("drake-vs: interrupted", file=sys.stderr)
         return 130
+
+
+def _interrupted(error: BaseException) -> bool:
+    """Whether a Ctrl-C is among the exceptions that ``error`` was raised while handling."""
+    seen = set()
+    while error is not None and id(error) not in seen:
+        if isinstance(error, KeyboardInterrupt):
+            return True
+        seen.add(id(error))
+        error = error.__context__
+    return False
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ from pathlib import Path
 import psutil
 import pytest
 
+from drake_vs import cli
+
 ROOT = Path(__file__).resolve().parents[1]
 AMOUNTS = ", ".join(str(amount) for amount in range(1, 61))
 # A process pool of 2 (the benchmark) and a LocalCluster of 2 (a domain study), each with
@@ -82,7 +84,7 @@ def test_ctrl_c_ends_a_study_with_one_line(tmp_path, where):
     process = running(COMMANDS[where], tmp_path)
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: every process in it
     _, stderr = process.communicate(timeout=120)
-    assert process.returncode == 130
+    assert process.returncode == 130, stderr.decode()
     assert stderr.decode().splitlines() == ["drake-vs: interrupted"]
     assert left_behind(process.pid) == []
     assert_whole_files(tmp_path)
@@ -96,3 +98,29 @@ def test_no_worker_outlives_a_killed_study(tmp_path, where):
     process.communicate(timeout=60)
     assert workers and left_behind(process.pid) == []
     assert_whole_files(tmp_path, temporaries=True)
+
+
+def failing_while_interrupted(error: Exception):
+    """A command that is interrupted and then fails while ending (as a pool's clean-up may)."""
+    def command(_args):
+        try:
+            raise KeyboardInterrupt
+        finally:
+            raise error
+    return command
+
+
+@pytest.mark.parametrize("error", [BrokenPipeError(), ValueError("clean-up failed"),
+                                   OSError("no such file")])
+def test_an_error_while_interrupted_still_ends_as_interrupted(monkeypatch, capsys, error):
+    monkeypatch.setattr(cli, "_command_laws", failing_while_interrupted(error))
+    assert cli.main(["laws"]) == 130
+    assert capsys.readouterr().err.splitlines() == ["drake-vs: interrupted"]
+
+
+def test_an_error_without_an_interrupt_is_not_called_one(monkeypatch, capsys):
+    def command(_args):
+        raise OSError("no such file")
+    monkeypatch.setattr(cli, "_command_laws", command)
+    assert cli.main(["laws"]) == 2
+    assert capsys.readouterr().err.splitlines() == ["drake-vs: error: no such file"]

@@ -9,6 +9,7 @@ and gives back the batch's results; every result is written to the store as it a
 with a progress bar (tqdm: count, rate, time left; quiet when stderr is not a terminal).
 """
 
+import contextlib
 import dataclasses as dc
 import os
 import socket
@@ -144,7 +145,8 @@ class ProcessPool:
                                "memory?); the runs stored so far are kept and a new start "
                                "resumes") from None
         except BaseException:  # a failed run, a stop or an interrupt: end the workers now
-            end_pool(pool)
+            with contextlib.suppress(Exception):  # the error being raised is the one to report
+                end_pool(pool)
             raise
         pool.shutdown()
 
