@@ -4,6 +4,7 @@
 # environment, install drake-vs with its test and docs extras and the example package of a law
 # from outside drake-vs (examples/drake_vs_example, which the tests and docs use), lint with
 # ruff and run pytest;
+# installs libegl1 (for the rendered-camera tests) and chromium when missing and it can;
 # then build the documentation, strict (a warning, a broken reference or a page outside the
 # table of contents fails), into docs/_build/html.
 set -euo pipefail
@@ -41,6 +42,13 @@ if ! command -v chromium >/dev/null 2>&1 && [ "$(id -u)" = 0 ] && command -v apt
   echo "== installing chromium for the browser test"
   { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; } \
     >/dev/null 2>&1 || echo "chromium could not be installed: the browser test will be skipped"
+fi
+
+if ! ldconfig -p 2>/dev/null | grep -q 'libEGL\.so\.1' && [ "$(id -u)" = 0 ] \
+    && command -v apt-get >/dev/null 2>&1; then
+  echo "== installing libegl1 for the rendered-camera tests (Drake's VTK renders through EGL)"
+  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1; } \
+    >/dev/null 2>&1 || echo "libegl1 could not be installed: the rendered-camera tests will fail"
 fi
 
 run_tests python3 .venv-test

@@ -6,14 +6,24 @@ import math
 
 from drake_vs.camera import PinholeCamera
 
+# A rendered camera's frame period when none is given, s (30 frames per second).
+DEFAULT_RENDERED_FRAME_PERIOD_S = 1.0 / 30.0
+
 
 @dc.dataclass
 class Sensor:
     """How the camera measures: continuous and ideal by default (as the paper)."""
 
-    # None: a continuous ideal camera; otherwise images are taken every this many seconds
-    # (a ZeroOrderHold on the image points and depths).
+    # None: a continuous ideal camera (or, when rendered, DEFAULT_RENDERED_FRAME_PERIOD_S);
+    # otherwise images are taken every this many seconds (a ZeroOrderHold on the image
+    # points and depths).
     frame_period_s: float | None = None
+    # Whether the image points are found in rendered images of the target (dark spheres on
+    # a white plate, drawn by Drake's VTK renderer and tracked from frame to frame) instead
+    # of projected analytically. The depths stay the true ones, sampled at the frames.
+    rendered: bool = False
+    # The radius of each rendered dot (a sphere at each target point), m.
+    dot_radius_m: float = 0.02
     # Latency, whole frames between taking an image and its use (a DiscreteTimeDelay).
     latency_frames: int = 0
     # Gaussian noise on each pixel coordinate, px (needs a frame period when non-zero).
@@ -21,21 +31,31 @@ class Sensor:
     # Seed of the noise: the same seed gives the same noise.
     noise_seed: int = 0
 
+    def resolved_frame_period_s(self) -> float | None:
+        """The frame period in use: the given one, or a rendered camera's default."""
+        if self.frame_period_s is None and self.rendered:
+            return DEFAULT_RENDERED_FRAME_PERIOD_S
+        return self.frame_period_s
+
     def validate(self) -> None:
         """Raise ValueError naming the first invalid field."""
+        if not isinstance(self.rendered, bool):
+            raise ValueError(f"sensor.rendered must be true or false, got {self.rendered!r}")
+        if not (math.isfinite(self.dot_radius_m) and self.dot_radius_m > 0):
+            raise ValueError(f"sensor.dot_radius_m must be > 0, got {self.dot_radius_m}")
         if self.frame_period_s is not None and not (
             math.isfinite(self.frame_period_s) and self.frame_period_s > 0
         ):
             raise ValueError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
         if not (math.isfinite(self.noise_std_px) and self.noise_std_px >= 0):
             raise ValueError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
-        if self.noise_std_px > 0 and self.frame_period_s is None:
+        if self.noise_std_px > 0 and self.resolved_frame_period_s() is None:
             raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
                              "once per frame)")
         if not (isinstance(self.latency_frames, int) and self.latency_frames >= 0):
             raise ValueError(f"sensor.latency_frames must be a whole number >= 0, got "
                              f"{self.latency_frames!r}")
-        if self.latency_frames > 0 and self.frame_period_s is None:
+        if self.latency_frames > 0 and self.resolved_frame_period_s() is None:
             raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
         if not 0 <= self.noise_seed < 2**63:
             raise ValueError(f"sensor.noise_seed must be a whole number >= 0, got "

@@ -25,6 +25,7 @@ from drake_vs.cost import Limits, check_cost, estimate_cost
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import check_target_for
 from drake_vs.methods import METHODS, check_methods, estimators_of
+from drake_vs.rendering.scene import check_rendered_goal
 from drake_vs.simulator_settings import check_simulator_config, default_simulator_config
 from drake_vs.tasks import TASKS, check_task
 from drake_vs.yaml_layers import layer_yaml, renamed_field_error
@@ -193,6 +194,8 @@ class Scenario:
         X_OD = fixed_pose(self.X_OD, "X_OD")
         if not X_OD.inverse().translation()[2] > 0.0:
             raise ConfigError("X_OD: the target origin must be in front of the goal camera")
+        if self.sensor.rendered:
+            check_rendered_goal(self.camera, self.target, X_OD, self.sensor.dot_radius_m)
         if not external_estimator:
             try:
                 check_target_for(self.resolved_estimator(), self.target)
@@ -219,7 +222,7 @@ class Scenario:
         joints = 0 if self.arm is None else len(self.arm.goal_joint_positions_deg)
         check_cost(estimate_cost(horizon_s=self.horizon_s,
                                  max_step_size_s=self.simulator_config.max_step_size,
-                                 frame_period_s=sensor.frame_period_s,
+                                 frame_period_s=sensor.resolved_frame_period_s(),
                                  latency_frames=sensor.latency_frames,
                                  points=len(self.target.points_O), joints=joints),
                    self.limits)

@@ -13,12 +13,7 @@ import dataclasses as dc
 import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import (
-    DiscreteTimeDelay,
-    LogVectorOutput,
-    VectorLogSink,
-    ZeroOrderHold,
-)
+from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from drake_vs import plugins
 from drake_vs.arm.kinematics import ArmKinematics
@@ -34,7 +29,9 @@ from drake_vs.estimation import (
     TruePoseEstimator,
 )
 from drake_vs.kinematics import CameraKinematics
+from drake_vs.measurement import add_measurement, add_projection, dot_diameters_px
 from drake_vs.projection import CameraProjection
+from drake_vs.rendering.tracker import DotTracker
 from drake_vs.tasks import initial_pose
 
 # The target frame is the world frame in the standard set-up (docs/setup.md).
@@ -68,6 +65,8 @@ class ServoLoop:
     # The ZeroOrderHolds and DiscreteTimeDelays between the camera and its readers.
     # (signal name, system): "image_points" or "depths".
     sensor_stages: list[tuple[str, LeafSystem]] = dc.field(default_factory=list)
+    # The tracker of a rendered camera's dots, if any.
+    tracker: DotTracker | None = None
     # The arm carrying the camera, if any.
     arm: ArmPlacement | None = None
 
@@ -94,10 +93,16 @@ class ServoLoop:
         elif start.q_initial is not None:
             context.SetContinuousState(start.q_initial)
 
-    def prime_sensor(self, root_context) -> None:
+    def prime_sensor(self, root_context, scenario: Scenario) -> None:
         """Fill the frame holds and delay lines with the image at the initial time, as if
-        the camera had been still before it (their default state is zeros)."""
+        the camera had been still before it (their default state is zeros); start the
+        tracker of a rendered camera at the initial image."""
         projection_context = self.projection.GetMyContextFromRoot(root_context)
+        if self.tracker is not None:
+            depths = self.projection.GetOutputPort("depths").Eval(projection_context)
+            self.tracker.prime(self.tracker.GetMyMutableContextFromRoot(root_context),
+                               self.projection.GetOutputPort("image_points").Eval(
+                                   projection_context), dot_diameters_px(scenario, depths))
         for name, stage in self.sensor_stages:
             value = self.projection.GetOutputPort(name).Eval(projection_context)
             context = stage.GetMyMutableContextFromRoot(root_context)
@@ -214,37 +219,15 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder = DiagramBuilder()
     kinematics, arm = _add_kinematics(builder, scenario, X_WD)
     camera_state = kinematics.GetOutputPort("state" if arm is None else "camera_state")
-    sensor = scenario.sensor
-    projection = builder.AddNamedSystem(
-        "camera_projection",
-        CameraProjection(camera=scenario.camera, target=scenario.target, X_WO=X_WO,
-                         frame_period_s=sensor.frame_period_s,
-                         noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed),
-    )
-    count = len(scenario.target.points_O)
+    projection = add_projection(builder, scenario, X_WO)
     builder.AddNamedSystem("controller", controller)
     X_WC = kinematics.GetOutputPort("X_WC")
     builder.Connect(X_WC, projection.GetInputPort("X_WC"))
     # What the estimators and laws see: the camera's image and depths, sampled once per frame
-    # and delayed by whole frames when the scenario's sensor says so.
-    sensor_stages: list[tuple[str, LeafSystem]] = []
-    sources = {}
-    for name, size in (("image_points", 2 * count), ("depths", count)):
-        port = projection.GetOutputPort(name)
-        if sensor.frame_period_s is not None:
-            # A ZeroOrderHold samples each frame. A DiscreteTimeDelay of L frames both samples
-            # and delays (chained after a hold it would add one frame: both update at kT).
-            if sensor.latency_frames == 0:
-                stage = builder.AddNamedSystem(f"{name}_frames",
-                                               ZeroOrderHold(sensor.frame_period_s, size))
-            else:
-                stage = builder.AddNamedSystem(
-                    f"{name}_latency",
-                    DiscreteTimeDelay(sensor.frame_period_s, sensor.latency_frames, size))
-            builder.Connect(port, stage.get_input_port())
-            port = stage.get_output_port()
-            sensor_stages.append((name, stage))
-        sources[name] = port
+    # and delayed by whole frames when the scenario's sensor says so, or a rendered image's
+    # tracked dots.
+    measurement = add_measurement(builder, scenario, projection, X_WC, X_WO)
+    sources = dict(measurement.sources)
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)
     plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
@@ -294,6 +277,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
         loggers=loggers,
         X_WD=X_WD,
         s_star=s_star,
-        sensor_stages=sensor_stages,
+        sensor_stages=measurement.stages,
+        tracker=measurement.tracker,
         arm=arm,
     )

@@ -75,7 +75,7 @@ def _image_and_depths(R_CO: np.ndarray, p_CO: np.ndarray, p_OP: np.ndarray, foca
     return pixels_and_depths(p_CP, focal, c_u, c_v)
 
 
-class _FrameNoise:
+class FrameNoise:
     """Seeded Gaussian pixel noise, a deterministic function of (seed, frame index)."""
 
     def __init__(self, std_px: float, seed: int, size: int) -> None:
@@ -149,7 +149,7 @@ class CameraProjection(LeafSystem):
         self._intrinsics = camera.pinhole_parameters()
         self._last_key: bytes | None = None
         self._last_image = (np.zeros(2 * n), np.zeros(n))
-        self._noise = _FrameNoise(noise_std_px, noise_seed, 2 * n) if noise_std_px else None
+        self._noise = FrameNoise(noise_std_px, noise_seed, 2 * n) if noise_std_px else None
         self._X_WC = self.DeclareAbstractInputPort(
             "X_WC", AbstractValue.Make(RigidTransform())
         )

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import collections
 import dataclasses as dc
-import math
 import time
 
 import numpy as np
@@ -18,8 +17,6 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
 from drake_vs import metrics
-from drake_vs.arm.metrics import ArmMetrics
-from drake_vs.arm.model import ArmModel
 from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config import ConfigError, Scenario
 from drake_vs.config_key import config_key
@@ -29,64 +26,8 @@ from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
 from drake_vs.kinematics import pose_state
 from drake_vs.projection import points_in_cameras, project_many
+from drake_vs.run_result import RunResult
 from drake_vs.termination import Termination, ideal_image
-
-
-@dc.dataclass
-class RunResult:
-    """One run's outcome: its metrics (docs/metrics.md) and trajectories, one row per step."""
-
-    scenario: Scenario
-    metrics: metrics.Metrics
-    # Why the run ended, in words (the reason itself is metrics.termination).
-    termination_message: str
-    t: np.ndarray  # (n,) s
-    p_WC: np.ndarray  # (n, 3) m
-    q_WC: np.ndarray  # (n, 4) unit quaternions (w, x, y, z)
-    image_points: np.ndarray  # (n, 2N) px, the true image (NaN: behind the camera)
-    measured_image_points: np.ndarray  # (n, 2N) px, what the camera reported (noise, frames)
-    V_C: np.ndarray  # (n, 6) m/s, rad/s
-    s_star: np.ndarray  # (2N,) px, the goal features
-    p_WD: np.ndarray  # (3,) m
-    integrator_steps: int
-    derivative_evaluations: int
-    wall_time_s: float
-    # On an arm (Scenario.arm): its metrics and joint trajectories (n, J), rad and rad/s.
-    arm_metrics: ArmMetrics | None = None
-    joint_positions: np.ndarray | None = None
-    joint_velocities: np.ndarray | None = None
-    # The arm's model, its base placed (for drawing the run).
-    arm_model: ArmModel | None = None
-
-    @property
-    def R_WC(self) -> np.ndarray:
-        """(n, 3, 3) camera orientations."""
-        return rotations_from_quaternions(self.q_WC)
-
-    def summary(self) -> dict:
-        """Metrics plus integrator statistics and wall time, JSON-ready (None for NaN)."""
-        data = {
-            "method": self.scenario.method,
-            "estimator": self.scenario.resolved_estimator(),
-            "task": self.scenario.task,
-            "amount": float(self.scenario.amount),
-            **self.metrics.as_dict(),
-            "termination_message": self.termination_message,
-            "initial_feature_excursion_px": metrics.max_of_defined(np.linalg.norm(
-                self.image_points[0].reshape(-1, 2)
-                - np.asarray(self.scenario.camera.principal_point_px), axis=1)),
-            "simulated_time_s": float(self.t[-1]),
-            "final_mean_pixel_error_px": float(
-                metrics.mean_pixel_error(self.image_points[-1:], self.s_star)[0]
-            ),
-            "integrator_steps": self.integrator_steps,
-            "derivative_evaluations": self.derivative_evaluations,
-            "wall_time_s": self.wall_time_s,
-        }
-        if self.arm_metrics is not None:
-            data |= self.arm_metrics.as_dict()
-        return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-                for k, v in data.items()}
 
 
 def loop_key(scenario: Scenario) -> str:
@@ -132,7 +73,7 @@ class ServoRunner:
         ApplySimulatorConfig(self._simulator_config, simulator)
         termination = Termination(loop, scenario)
         simulator.set_monitor(termination)
-        _advance(simulator, loop, start, termination, scenario.horizon_s)
+        _advance(simulator, loop, start, termination, scenario)
         wall_time_s = time.perf_counter() - wall_start
         integrator = simulator.get_integrator()
         return _result(scenario, loop, start, termination, simulator.get_context(),
@@ -172,7 +113,7 @@ def run(*, scenario: Scenario) -> RunResult:
 
 
 def _advance(simulator: Simulator, loop: ServoLoop, start: Start, termination: Termination,
-             horizon_s: float) -> None:
+             scenario: Scenario) -> None:
     """Initialize and advance to the horizon, turning every way a run can end into a reason.
 
     The monitor checks each step's end; the initial state is checked before the first step
@@ -181,13 +122,13 @@ def _advance(simulator: Simulator, loop: ServoLoop, start: Start, termination: T
     if start.failure is not None:
         termination.reason, termination.message = "unreachable", start.failure
         return
-    loop.prime_sensor(simulator.get_mutable_context())
+    loop.prime_sensor(simulator.get_mutable_context(), scenario)
     status = termination(simulator.get_context())
     if status.severity() == EventStatus.Severity.kReachedTermination:
         return
     try:
         simulator.Initialize()
-        simulator.AdvanceTo(horizon_s)
+        simulator.AdvanceTo(scenario.horizon_s)
     except DegenerateGeometryError as error:
         termination.end_by(error, simulator.get_context())
     except RuntimeError as error:  # the integrator gave up on a step; any other is a bug

@@ -98,7 +98,10 @@ class Termination:
         self._last_t = 0.0
         self._diagram = loop.diagram
         self._s_star = np.ascontiguousarray(loop.s_star, dtype=float)
-        self._finite_image = not scenario.infinite_image_plane()
+        # A rendered camera's image is finite by itself: its tracker ends the run when a dot
+        # leaves it (or is hidden, or merges with another).
+        self._tracker = loop.tracker
+        self._finite_image = not scenario.infinite_image_plane() and loop.tracker is None
         self._stop_at_convergence = scenario.stop_at_convergence
         self._convergence_px = scenario.convergence_px
         self._p_WP = np.ascontiguousarray(X_WO.multiply(scenario.target.p_OP.T).T)
@@ -145,6 +148,8 @@ class Termination:
         self._trial_stages.accept(t, context.get_continuous_state_vector().CopyToVector())
         step, self._last_t = t - self._last_t, t
         found = self.check(state, t, q)
+        if self._tracker is not None and (found is None or found[0] == "converged"):
+            found = self._check_tracker(root_context) or found
         if found is not None and found[0] == "diverged" and fault is not None:
             found = ("diverged", found[1] + _met_by_a_stage(fault))
         if found is None and fault is not None and step <= BOUNDARY_STEP * max(1.0, abs(t)):
@@ -158,6 +163,14 @@ class Termination:
             return EventStatus.Succeeded()
         self.reason, self.message = found
         return EventStatus.ReachedTermination(self._diagram, self.message)
+
+    def _check_tracker(self, root_context) -> tuple[str, str] | None:
+        """A dot that the rendered camera's tracker lost (at a frame)."""
+        lost = self._tracker.lost(self._tracker.GetMyContextFromRoot(root_context))
+        if lost is None:
+            return None
+        loss, time_s = lost
+        return "features_lost", f"{loss.describe()} at t = {time_s:.4g} s"
 
     def _check_law(self, context, t: float) -> tuple[str, str] | None:
         """Degenerate geometry of the law (or the arm's mapping) at an accepted state."""

@@ -1,0 +1,83 @@
+"""What the estimators and laws see of the camera (docs/camera-realism.md): its analytic image
+and depths, sampled once per frame and delayed by whole frames, or the image points that a
+tracker finds in rendered images."""
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
+from pydrake.systems.primitives import DiscreteTimeDelay, ZeroOrderHold
+
+from drake_vs.config import Scenario
+from drake_vs.projection import CameraProjection
+from drake_vs.rendering.scene import add_target_scene
+from drake_vs.rendering.tracker import DotTracker
+
+
+@dc.dataclass
+class Measurement:
+    """The camera's signals as its readers see them."""
+
+    # "image_points" and "depths": the ports the estimators and laws read.
+    sources: dict[str, OutputPort]
+    # The ZeroOrderHolds and DiscreteTimeDelays between the camera and its readers:
+    # (signal name, system), "image_points" or "depths".
+    stages: list[tuple[str, LeafSystem]]
+    # The tracker of a rendered camera, None for the analytic one.
+    tracker: DotTracker | None = None
+
+
+def add_projection(builder: DiagramBuilder, scenario: Scenario, X_WO: RigidTransform
+                   ) -> CameraProjection:
+    """The analytic camera (with the scenario's noise unless the image is rendered: then the
+    tracker adds it to what it measures)."""
+    sensor = scenario.sensor
+    return builder.AddNamedSystem("camera_projection", CameraProjection(
+        camera=scenario.camera, target=scenario.target, X_WO=X_WO,
+        frame_period_s=sensor.resolved_frame_period_s(),
+        noise_std_px=0.0 if sensor.rendered else sensor.noise_std_px,
+        noise_seed=sensor.noise_seed))
+
+
+def add_measurement(builder: DiagramBuilder, scenario: Scenario, projection: CameraProjection,
+                    X_WC: OutputPort, X_WO: RigidTransform) -> Measurement:
+    """Sample (and delay) the projection's outputs per the scenario's sensor, or, for a
+    rendered camera, render the target and track its dots for the image points."""
+    sensor = scenario.sensor
+    period = sensor.resolved_frame_period_s()
+    count = len(scenario.target.points_O)
+    stages: list[tuple[str, LeafSystem]] = []
+    sources = {}
+    sampled = [("depths", count)] if sensor.rendered else [("image_points", 2 * count),
+                                                           ("depths", count)]
+    for name, size in sampled:
+        port = projection.GetOutputPort(name)
+        if period is not None:
+            # A ZeroOrderHold samples each frame. A DiscreteTimeDelay of L frames both samples
+            # and delays (chained after a hold it would add one frame: both update at kT).
+            if sensor.latency_frames == 0:
+                stage = builder.AddNamedSystem(f"{name}_frames", ZeroOrderHold(period, size))
+            else:
+                stage = builder.AddNamedSystem(
+                    f"{name}_latency", DiscreteTimeDelay(period, sensor.latency_frames, size))
+            builder.Connect(port, stage.get_input_port())
+            port = stage.get_output_port()
+            stages.append((name, stage))
+        sources[name] = port
+    if not sensor.rendered:
+        return Measurement(sources, stages)
+    color_image = add_target_scene(
+        builder, camera=scenario.camera, target=scenario.target, X_WO=X_WO,
+        X_OD=scenario.goal_pose(), dot_radius_m=sensor.dot_radius_m, X_WC=X_WC)
+    tracker = builder.AddNamedSystem("dot_tracker", DotTracker(
+        count=count, frame_period_s=period, latency_frames=sensor.latency_frames,
+        noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed))
+    builder.Connect(color_image, tracker.get_input_port())
+    sources["image_points"] = tracker.get_output_port()
+    return Measurement(sources, stages, tracker)
+
+
+def dot_diameters_px(scenario: Scenario, depths: np.ndarray) -> np.ndarray:
+    """Each rendered dot's diameter in the image, px, at these depths (2 f R / Z)."""
+    return 2.0 * scenario.camera.focal_px * scenario.sensor.dot_radius_m / np.asarray(depths)
