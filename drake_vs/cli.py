@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
 
 from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
+from drake_vs.errors import raised_while_interrupted
 from drake_vs.files import check_output_path
 from drake_vs.methods import METHODS
 from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
@@ -76,14 +78,17 @@ def parser() -> argparse.ArgumentParser:
         sub.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
         sub.add_argument("--set", dest="overrides", action="append", default=[],
                          metavar="YAML", help="YAML text of Scenario fields")
+    plot.add_argument("--view-times", type=_times, default=None, metavar="T1,T2,...",
+                      help="for a rendered camera: the times (s) of its views, comma "
+                      "separated (default: four, from the start to the end)")
     plot.add_argument("--out", type=Path, default=Path("plots"),
                       help="folder for the figures (default: ./plots)")
     replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")
 
     study = commands.add_parser(
-        "study", help="convergence-domain and robustness studies on Dask")
+        "study", help="convergence-domain, robustness and rendered-camera studies on Dask")
     study.add_argument("--config", type=Path, help="a YAML file of StudyFile fields "
-                       "(domain:, robustness:, dask:)")
+                       "(domain:, robustness:, rendered:, dask:)")
     study.add_argument("--set", dest="overrides", action="append", default=[],
                        metavar="YAML", help="YAML text of StudyFile fields, after --config")
     study.add_argument("--scheduler", default=None,
@@ -120,6 +125,17 @@ def _methods(args: argparse.Namespace) -> list[str]:
     return [name for entry in args.method for name in entry.split(",") if name]
 
 
+def _times(text: str) -> list[float]:
+    """Comma-separated finite times, s, for ``--view-times``."""
+    try:
+        times = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma list of times: {text!r}") from None
+    if not all(math.isfinite(time) and time >= 0 for time in times):
+        raise argparse.ArgumentTypeError(f"times must be finite and >= 0: {text!r}")
+    return times
+
+
 def _command_plot(args: argparse.Namespace) -> int:
     from drake_vs.presentation.plots import write_plots
 
@@ -131,7 +147,7 @@ def _command_plot(args: argparse.Namespace) -> int:
         raise ConfigError(f"--out {args.out} is not a folder")
     args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
     result = run(scenario=scenario)
-    for path in write_plots(result, args.out):
+    for path in write_plots(result, args.out, view_times=args.view_times):
         print(path)
     return 0
 
@@ -260,7 +276,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             return command(args)
         except Exception as error:
-            if _interrupted(error):  # an error raised while an interrupt was being handled
+            if raised_while_interrupted(error):  # e.g. a clean-up that failed after Ctrl-C
                 raise KeyboardInterrupt from None
             if isinstance(error, BrokenPipeError):  # the reader has gone (drake-vs laws | head)
                 os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
@@ -275,17 +291,6 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this ends
         print("drake-vs: interrupted", file=sys.stderr)
         return 130
-
-
-def _interrupted(error: BaseException) -> bool:
-    """Whether a Ctrl-C is among the exceptions that ``error`` was raised while handling."""
-    seen = set()
-    while error is not None and id(error) not in seen:
-        if isinstance(error, KeyboardInterrupt):
-            return True
-        seen.add(id(error))
-        error = error.__context__
-    return False
 
 
 if __name__ == "__main__":

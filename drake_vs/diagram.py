@@ -102,7 +102,8 @@ class ServoLoop:
             depths = self.projection.GetOutputPort("depths").Eval(projection_context)
             self.tracker.prime(self.tracker.GetMyMutableContextFromRoot(root_context),
                                self.projection.GetOutputPort("image_points").Eval(
-                                   projection_context), dot_diameters_px(scenario, depths))
+                                   projection_context), dot_diameters_px(scenario, depths),
+                               tuple(scenario.camera.image_size_px))
         for name, stage in self.sensor_stages:
             value = self.projection.GetOutputPort(name).Eval(projection_context)
             context = stage.GetMyMutableContextFromRoot(root_context)

@@ -3,3 +3,14 @@
 
 class ConfigError(ValueError):
     """A configuration that cannot be run; the message names the offending field."""
+
+
+def raised_while_interrupted(error: BaseException) -> bool:
+    """Whether a Ctrl-C is among the exceptions that ``error`` was raised while handling."""
+    seen = set()
+    while error is not None and id(error) not in seen:
+        if isinstance(error, KeyboardInterrupt):
+            return True
+        seen.add(id(error))
+        error = error.__context__
+    return False

@@ -19,8 +19,9 @@ from numba import njit
 class DegenerateGeometryError(ValueError):
     """A configuration where a law or a projection is undefined.
 
-    ``reason`` is one of the termination reasons (docs/metrics.md) (``"point_behind_camera"`` or
-    ``"singular"``), so that a simulation can end with it instead of a traceback.
+    ``reason`` is one of the termination reasons (docs/metrics.md) (``"point_behind_camera"``,
+    ``"singular"`` or ``"estimator_failed"``), so that a simulation can end with it instead of
+    a traceback.
     """
 
     def __init__(self, message: str, *, reason: str) -> None:

@@ -23,6 +23,8 @@ TERMINATIONS = (
     "joint_limit",  # the arm crossed a joint limit (the camera on an arm)
     "unreachable",  # the arm cannot reach the initial camera pose: nothing was simulated
     "law_error",  # the law (one from outside the package, say) raised an exception
+    "estimator_failed",  # the pose or homography estimate failed on a view the camera has
+    "features_lost",  # a rendered camera's tracker lost a dot
 )
 
 

@@ -26,6 +26,7 @@ from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
 from drake_vs.kinematics import pose_state
 from drake_vs.projection import points_in_cameras, project_many
+from drake_vs.rendering.scene import in_render_thread
 from drake_vs.run_result import RunResult
 from drake_vs.termination import Termination, ideal_image
 
@@ -109,6 +110,8 @@ def run(*, scenario: Scenario) -> RunResult:
         raise ConfigError(f"run needs a Scenario, got {type(scenario).__name__}")
     scenario.validate()
     scenario = plain(scenario)  # numpy scalars as Python numbers
+    if scenario.sensor.rendered:  # built and run where every render of this process runs
+        return in_render_thread(lambda: runner_for(scenario)._run(scenario))
     return runner_for(scenario)._run(scenario)
 
 

@@ -123,7 +123,8 @@ class FioreModel:
 
         Raises:
             DegenerateGeometryError: when the depths are not determined (reason
-                ``singular``), or come out with mixed signs (``point_behind_camera``).
+                ``singular``), or come out with mixed signs (``estimator_failed``: the
+                image is inconsistent with the model, e.g. under noise).
         """
         found, R_CO, p_CO = _fiore_pose(self._V2T, self.p_OP, self._P0,
                                         np.ascontiguousarray(rays_C, dtype=float))
@@ -135,7 +136,7 @@ class FioreModel:
         if found == _BEHIND:
             raise DegenerateGeometryError(
                 "Fiore pose estimation: the points cannot all be in front of the camera",
-                reason="point_behind_camera",
+                reason="estimator_failed",
             )
         return R_CO, p_CO
 

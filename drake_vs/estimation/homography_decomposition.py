@@ -105,7 +105,7 @@ def _choose(n_D: np.ndarray, m_D: np.ndarray, n_reference: np.ndarray) -> int:
 def _none_in_front() -> DegenerateGeometryError:
     return DegenerateGeometryError(
         "homography: no decomposition puts the plane in front of the camera",
-        reason="point_behind_camera",
+        reason="estimator_failed",
     )
 
 
@@ -115,7 +115,7 @@ def select_decomposition(
     """The candidate in front of the desired view whose normal is closest to n_reference.
 
     Raises:
-        DegenerateGeometryError: (``point_behind_camera``) when no candidate passes the test.
+        DegenerateGeometryError: (``estimator_failed``) when no candidate passes the test.
     """
     chosen = _choose(np.array([c.n_D for c in candidates], dtype=float),
                      np.ascontiguousarray(m_D, dtype=float),
@@ -147,7 +147,7 @@ def decompose_and_select(H: np.ndarray, sigma: np.ndarray, Vt: np.ndarray, m_D: 
     with the normal n_reference (``decompose_with_normal``).
 
     Raises:
-        DegenerateGeometryError: (``point_behind_camera``) when n_reference itself does not put
+        DegenerateGeometryError: (``estimator_failed``) when n_reference itself does not put
             the plane in front.
     """
     Rs, ts, ns = _decompose(H, sigma, Vt)

@@ -110,7 +110,7 @@ def refined_pose(p_OP: np.ndarray, uv: np.ndarray, camera: PinholeCamera,
     solution refined on the reprojection error (docs/estimators.md).
 
     Raises:
-        DegenerateGeometryError: as Fiore's method (``singular``, ``point_behind_camera``),
+        DegenerateGeometryError: as Fiore's method (``singular``, ``estimator_failed``),
             or for a non-finite pixel.
     """
     p_OP = np.ascontiguousarray(p_OP, dtype=float)
@@ -126,7 +126,7 @@ def refined_pose(p_OP: np.ndarray, uv: np.ndarray, camera: PinholeCamera,
     if iterations < 0:
         raise DegenerateGeometryError(
             "refined pose: Fiore's pose puts a point behind the camera",
-            reason="point_behind_camera")
+            reason="estimator_failed")
     return R, p
 
 

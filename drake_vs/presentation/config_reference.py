@@ -51,7 +51,16 @@ def anchor(cls: type) -> str:
 
 
 def field_comments(cls: type) -> dict[str, str]:
-    """The comment block directly above each annotated field in the class's source."""
+    """The comment block directly above each annotated field in the source of the class,
+    or of the dataclass it inherits the field from."""
+    comments = {}
+    for klass in reversed(cls.__mro__):
+        if dc.is_dataclass(klass):
+            comments |= _own_field_comments(klass)
+    return comments
+
+
+def _own_field_comments(cls: type) -> dict[str, str]:
     source = textwrap.dedent(inspect.getsource(cls))
     lines = source.splitlines()
     (classdef,) = ast.parse(source).body

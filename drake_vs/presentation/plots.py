@@ -181,9 +181,17 @@ def _figure(axis):
     return axis.figure, axis
 
 
-def write_plots(result: RunResult, folder: Path) -> list[Path]:
-    """Every plot of the run as PNG and SVG in ``folder`` (atomic writes); the paths."""
+def write_plots(result: RunResult, folder: Path, *, view_times: list[float] | None = None
+                ) -> list[Path]:
+    """Every plot of the run as PNG and SVG in ``folder`` (atomic writes), and for a
+    rendered camera its views at ``view_times`` (drake_vs.presentation.camera_views); the
+    paths."""
+    from drake_vs.presentation.camera_views import camera_views
+
     paths = []
     for name, function in PLOTS.items():
         paths += save_figure(function(result), Path(folder) / name, dpi=110)
+    if result.scenario.sensor.rendered:
+        paths += save_figure(camera_views(result, view_times), Path(folder) / "camera_views",
+                             dpi=110)
     return paths

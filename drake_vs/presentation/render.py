@@ -19,6 +19,7 @@ from pathlib import Path
 from pydrake.systems.framework import Diagram
 
 from drake_vs.arm.config import ArmConfig
+from drake_vs.camera_realism import Sensor
 from drake_vs.config import Scenario
 from drake_vs.diagram import make_diagram
 from drake_vs.files import write_text_atomically
@@ -118,26 +119,35 @@ def diagram_variants() -> dict[str, tuple[str, str]]:
     }
 
 
-def method_diagram(method: str, estimator: str = "auto", *, arm: bool = False) -> Diagram:
+def method_diagram(method: str, estimator: str = "auto", *, arm: bool = False,
+                   rendered: bool = False) -> Diagram:
     """The servo loop of one method and estimator, as ``drake-vs run`` builds it; with
-    ``arm``, the camera on the PUMA 560 (``--set '{arm: {}}'``)."""
+    ``arm``, the camera on the PUMA 560 (``--set '{arm: {}}'``); with ``rendered``, the
+    rendered camera and its dot tracker (``--set '{sensor: {rendered: true}}'``)."""
     scenario = Scenario(method=method, estimator=estimator)
     if arm:
         scenario = dc.replace(scenario, arm=ArmConfig(), task="optical-axis-rotation")
+    if rendered:
+        scenario = dc.replace(scenario, sensor=Sensor(rendered=True))
     return make_diagram(scenario=scenario).diagram
 
 
-# The arm loop's diagram: file stem → method, on its default estimator.
+# The arm loop's and the rendered camera's diagrams: file stem → method, on its default
+# estimator.
 ARM_DIAGRAMS = {"shortest-path-arm": "shortest-path"}
+RENDERED_DIAGRAMS = {"shortest-path-rendered": "shortest-path"}
 
 
 def _all_diagrams() -> dict[str, Callable[[], Diagram]]:
-    """File stem → a function building that diagram: every variant, then the arm's."""
+    """File stem → a function building that diagram: every variant, then the arm's and the
+    rendered camera's."""
     diagrams: dict[str, Callable[[], Diagram]] = {
         stem: functools.partial(method_diagram, method, estimator)
         for stem, (method, estimator) in diagram_variants().items()}
     diagrams |= {stem: functools.partial(method_diagram, method, arm=True)
                  for stem, method in ARM_DIAGRAMS.items()}
+    diagrams |= {stem: functools.partial(method_diagram, method, rendered=True)
+                 for stem, method in RENDERED_DIAGRAMS.items()}
     return diagrams
 
 

@@ -1,9 +1,11 @@
 """A 3-D replay of runs with Drake's Meshcat, saved as one self-contained HTML file.
 
 The target (its points and its plane's outline), and for each run a camera drawn as a
-frustum with its axes, the path of its centre and the straight segment from its start to the
-goal, animated along the logged trajectory. Several runs of one task sit side by side in one
-file, each law in its colour (``presentation.style``), with a legend. A run made on an arm
+frustum with its axes and, on the frustum's image plane, its view (the points it measured and
+the goal image), the path of its centre and the straight segment from its start to the goal,
+animated along the logged trajectory. The view opens framed on the scenes. Several runs of
+one task sit side by side in one file, each law in its colour (``presentation.style``), with a
+legend. A run made on an arm
 also shows the arm, animated along its logged joint trajectory (``replay_arm``).
 ``Meshcat.StaticHtml()`` inlines the viewer and every command, so the file opens offline.
 """
@@ -32,9 +34,16 @@ SPACING_M = 1.6  # between the runs drawn side by side
 VIEW_HALF_ANGLE_RAD = math.radians(75.0 / 2)
 VIEW_WIDTH_TO_HEIGHT = 4 / 3
 VIEW_MARGIN = 1.15
+# The view is never nearer than this to the front of what it frames, m; it frames what lies
+# within this many goal distances of the target.
+MIN_VIEW_DISTANCE_M = 1.0
+FRAMED_RADIUS = 2.0
+# How deep the camera's frustum is drawn, m: its far face is the camera's image plane, where
+# the camera's view is drawn.
+FRUSTUM_DEPTH_M = 0.15
 
 
-def frustum_segments(camera: PinholeCamera, depth: float = 0.15
+def frustum_segments(camera: PinholeCamera, depth: float = FRUSTUM_DEPTH_M
                      ) -> tuple[np.ndarray, np.ndarray]:
     """(starts, ends) 3×8 of the camera's frustum edges in C, ``depth`` m deep."""
     width, height = camera.image_size_px
@@ -90,23 +99,51 @@ def joint_positions_at(result: RunResult, times: np.ndarray) -> np.ndarray:
     return np.array(q_at).reshape(len(times), q.shape[1])
 
 
-def view_for(points: np.ndarray | None, count: int) -> tuple[np.ndarray, np.ndarray]:
-    """(camera, target) of the replay's view, looking along +y from in front of the runs.
-
-    Without ``points`` (no arm shown) the fixed view of the free cameras; with them (k × 3,
-    everything drawn), centred on their bounding box and far enough back that it fits in
-    Meshcat's field of view, never nearer than that fixed view.
-    """
-    fixed = 2.2 + SPACING_M * count
-    if points is None:
-        return np.array([0.0, -fixed, -0.9]), np.array([0.0, 0.0, -0.9])
+def view_for(points: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(camera, target) of the replay's view, looking along +y from in front of the runs,
+    centred on the bounding box of ``points`` (k × 3, what is to be seen) and just far enough
+    back that they fit in Meshcat's field of view, with a margin (at least
+    MIN_VIEW_DISTANCE_M from the box's front; ``count`` runs are side by side)."""
     points = points[np.all(np.isfinite(points), axis=1)]  # a diverged run's last steps
+    if not len(points):
+        points = np.zeros((1, 3))
     low, high = np.min(points, axis=0), np.max(points, axis=0)
     centre, half = (low + high) / 2, (high - low) / 2
     tangent = math.tan(VIEW_HALF_ANGLE_RAD)
     distance = half[1] + VIEW_MARGIN * max(half[2] / tangent,
                                            half[0] / (tangent * VIEW_WIDTH_TO_HEIGHT))
-    return centre - np.array([0.0, max(distance, fixed), 0.0]), centre
+    return centre - np.array([0.0, max(distance, half[1] + MIN_VIEW_DISTANCE_M), 0.0]), centre
+
+
+def near_the_scene(points: np.ndarray, result: RunResult) -> np.ndarray:
+    """The points within FRAMED_RADIUS goal distances of the target's origin: what the view
+    frames (a run that diverged would otherwise shrink every scene to a dot)."""
+    p_WO = X_WO.translation()
+    radius = FRAMED_RADIUS * np.linalg.norm(result.p_WD - p_WO)
+    return points[np.linalg.norm(points - p_WO, axis=1) <= radius]
+
+
+def _draw_camera_view(meshcat: Meshcat, animation: MeshcatAnimation, root: str,
+                      result: RunResult, times: np.ndarray) -> None:
+    """The camera's view on its frustum's image plane: the goal image (fixed rings) and the
+    points it measured (animated), FRUSTUM_DEPTH_M in front of its centre."""
+    camera = result.scenario.camera
+
+    def on_image_plane(uv: np.ndarray) -> np.ndarray:
+        return FRUSTUM_DEPTH_M * np.append(camera.normalised(uv[None])[0], 1.0)
+
+    for k, uv in enumerate(result.s_star.reshape(-1, 2)):
+        meshcat.SetObject(f"{root}/camera/view/goal_{k}", Sphere(0.004), Rgba(0, 0.6, 0, 0.5))
+        meshcat.SetTransform(f"{root}/camera/view/goal_{k}", RigidTransform(on_image_plane(uv)))
+    measured = result.measured_image_points.reshape(len(result.t), -1, 2)
+    for k in range(measured.shape[1]):
+        meshcat.SetObject(f"{root}/camera/view/point_{k}", Sphere(0.003), Rgba(0.8, 0, 0, 1))
+    for frame, time_s in enumerate(times):
+        i = max(int(np.searchsorted(result.t, time_s, side="right")) - 1, 0)
+        for k, uv in enumerate(measured[i]):
+            if np.all(np.isfinite(uv)):
+                animation.SetTransform(frame, f"{root}/camera/view/point_{k}",
+                                       RigidTransform(on_image_plane(uv)))
 
 
 def _hex(rgb) -> str:
@@ -151,7 +188,8 @@ def _draw_run(meshcat: Meshcat, animation: MeshcatAnimation, root: str, result: 
         tip[axis] = 0.1
         meshcat.SetLineSegments(f"{root}/camera/axes/{'xyz'[axis]}", np.zeros((3, 1)), tip,
                                 3.0, Rgba(*axis_rgb, 1.0))
-    drawn = [p_WP, result.p_WC]
+    _draw_camera_view(meshcat, animation, root, result, times)
+    drawn = [p_WP, result.p_WD[None, :], near_the_scene(result.p_WC, result)]
     if not arm_shown(result):
         for frame, X_WC in enumerate(_camera_poses_at(result, times)):
             animation.SetTransform(frame, f"{root}/camera", X_WC)
@@ -193,10 +231,8 @@ def replay_html(results: list[RunResult]) -> str:
             drawn += [points + offset
                       for points in _draw_run(meshcat, animation, root, result, times)]
         meshcat.SetAnimation(animation)
-        # A view from the side of the goal, a little below the target's plane; with an arm,
-        # one that frames the arms too.
-        any_arm = any(arm_shown(r) for r in results)
-        meshcat.SetCameraPose(*view_for(np.vstack(drawn) if any_arm else None, len(results)))
+        # A view from the side of the goal that frames every scene (and arm) drawn.
+        meshcat.SetCameraPose(*view_for(np.vstack(drawn), len(results)))
         html = meshcat.StaticHtml()
     finally:
         del meshcat

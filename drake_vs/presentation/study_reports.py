@@ -1,5 +1,5 @@
-"""``drake-vs study``: convergence-domain and robustness studies on Dask, with their tables,
-figures and reports."""
+"""``drake-vs study``: convergence-domain, robustness and rendered-camera studies on Dask, with
+their tables, figures and reports."""
 
 import math
 from pathlib import Path
@@ -12,12 +12,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs.files import write_text_atomically
+from drake_vs.presentation.rendered_report import rendered_figures, rendered_report
 from drake_vs.presentation.style import law_colour, law_name, save_figure
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
 from drake_vs.studies.statistics import OUTCOMES, success_map, summarise
 from drake_vs.studies.study_file import StudyFile
-from drake_vs.studies.tables import DOMAIN_COLUMNS, ROBUSTNESS_COLUMNS, columns_csv
+from drake_vs.studies.tables import (
+    DOMAIN_COLUMNS,
+    RENDERED_COLUMNS,
+    ROBUSTNESS_COLUMNS,
+    columns_csv,
+)
 
 
 def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[Path]:
@@ -206,4 +212,12 @@ def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
             folder, rows, ROBUSTNESS_COLUMNS,
             lambda rows, figures: robustness_figures(robustness, rows, figures),
             lambda rows, figures: robustness_report(robustness, rows, figures))
+    if (rendered := study.rendered) is not None:
+        folder = Path(out) / "rendered"
+        rows = run_robustness_study(rendered, results_dir=folder, dask=study.dask,
+                                    client=client)
+        written += _write_study(
+            folder, rows, RENDERED_COLUMNS,
+            lambda rows, figures: rendered_figures(rendered, rows, figures),
+            lambda rows, figures: rendered_report(rendered, rows, figures))
     return written

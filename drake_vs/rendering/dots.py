@@ -55,7 +55,7 @@ def detect_blobs(rgba: np.ndarray) -> Blobs:
     return Blobs(np.array(centroids), np.array(areas, dtype=float), np.array(on_border))
 
 
-LOSS_KINDS = ("hidden", "left_image", "merged", "too_small")
+LOSS_KINDS = ("hidden", "left_image", "merged", "too_small", "outside")
 # The smallest dot diameter, px, that the first image may show.
 MIN_DOT_DIAMETER_PX = 3.0
 
@@ -77,6 +77,8 @@ class Loss:
         if self.kind == "too_small":
             return (f"dot {self.dot} is too small to detect in the first image (less than "
                     f"{MIN_DOT_DIAMETER_PX:g} px across; a larger sensor.dot_radius_m helps)")
+        if self.kind == "outside":
+            return f"dot {self.dot} is outside the image at the start"
         if self.kind == "left_image":
             return f"dot {self.dot} left the image"
         return f"dot {self.dot} is hidden or was not found near where it was expected"

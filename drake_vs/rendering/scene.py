@@ -32,6 +32,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.errors import ConfigError
 from drake_vs.rendering.dots import MIN_DOT_DIAMETER_PX
+from drake_vs.rendering.render_thread import in_render_thread
 
 RENDERER = "vtk"
 DOT_RGBA = Rgba(0.05, 0.05, 0.05, 1.0)
@@ -166,60 +167,16 @@ def _add_visual(scene_graph: SceneGraph, source, X_WG: RigidTransform, shape, na
     scene_graph.AssignRole(source, geometry, properties)
 
 
-@dc.dataclass(frozen=True)
-class SphereImage:
-    """The ellipse that is a sphere's image: centres (N×2 px), semi-axes along the radial
-    direction and across it (N, px) and the radial unit directions (N×2)."""
-
-    centre: np.ndarray
-    semi_major: np.ndarray
-    semi_minor: np.ndarray
-    direction: np.ndarray
-
-    def half_extent(self) -> np.ndarray:
-        """Half the ellipse's width in u and its height in v (N×2, px)."""
-        d_u, d_v = self.direction[:, 0], self.direction[:, 1]
-        a2, b2 = self.semi_major ** 2, self.semi_minor ** 2
-        return np.sqrt(np.column_stack([a2 * d_u ** 2 + b2 * d_v ** 2,
-                                        a2 * d_v ** 2 + b2 * d_u ** 2]))
-
-
-def sphere_image(p_CS: np.ndarray, radius_m: float, camera: PinholeCamera) -> SphereImage:
-    """The images of spheres of radius R centred at p_CS (N×3, in C, in front of it).
-
-    A sphere's silhouette is a cone about the ray to its centre with half-angle
-    α = asin(R/d); the plane z = 1 cuts it in an ellipse whose major axis lies on the radial
-    line, from tan(θ−α) to tan(θ+α) (θ: the ray's angle to the optical axis). So its centre
-    is at (tan(θ+α) + tan(θ−α))/2 = sin 2θ / (cos 2θ + cos 2α), not at tan θ where the
-    sphere's centre projects (the perspective bias of a dot's centroid), and its semi-axes are
-    sin α cos α / (cos²θ − sin²α) and sin α / √(cos²θ − sin²α), in normalised units.
-    """
-    p_CS = np.atleast_2d(np.asarray(p_CS, dtype=float))
-    distance = np.linalg.norm(p_CS, axis=1)
-    radial = np.linalg.norm(p_CS[:, :2], axis=1)
-    theta = np.arctan2(radial, p_CS[:, 2])
-    alpha = np.arcsin(np.clip(radius_m / distance, 0.0, 1.0))
-    centre = np.sin(2 * theta) / (np.cos(2 * theta) + np.cos(2 * alpha))
-    direction = np.divide(p_CS[:, :2], radial[:, None], out=np.tile([1.0, 0.0], (len(p_CS), 1)),
-                          where=radial[:, None] > 0)
-    spread = np.cos(theta) ** 2 - np.sin(alpha) ** 2
-    return SphereImage(camera.pixels(centre[:, None] * direction),
-                       camera.focal_px * np.sin(alpha) * np.cos(alpha) / spread,
-                       camera.focal_px * np.sin(alpha) / np.sqrt(spread), direction)
-
-
-def sphere_image_centre(p_CS: np.ndarray, radius_m: float, camera: PinholeCamera) -> np.ndarray:
-    """The centre (u, v) px of each sphere's image (N×3 centres p_CS → N×2; see
-    ``sphere_image``)."""
-    return sphere_image(p_CS, radius_m, camera).centre
-
-
 class TargetView:
     """The rendered target scene on its own, to draw the camera's view from any pose
     (``render``), outside a servo loop."""
 
     def __init__(self, *, camera: PinholeCamera, target: Target, X_OD: RigidTransform,
                  dot_radius_m: float, X_WO: RigidTransform | None = None) -> None:
+        in_render_thread(lambda: self._build(camera, target, X_OD, dot_radius_m, X_WO))
+
+    def _build(self, camera: PinholeCamera, target: Target, X_OD: RigidTransform,
+               dot_radius_m: float, X_WO: RigidTransform | None) -> None:
         builder = DiagramBuilder()
         pose = builder.AddNamedSystem("X_WC", _PoseInput())
         color = add_target_scene(builder, camera=camera, target=target,
@@ -233,8 +190,10 @@ class TargetView:
 
     def render(self, X_WC: RigidTransform) -> np.ndarray:
         """The colour image (H×W×4 uint8, a copy) seen from camera pose X_WC."""
-        self._diagram.get_input_port().FixValue(self._context, X_WC)
-        return np.array(self._diagram.get_output_port().Eval(self._context).data)
+        def render() -> np.ndarray:
+            self._diagram.get_input_port().FixValue(self._context, X_WC)
+            return np.array(self._diagram.get_output_port().Eval(self._context).data)
+        return in_render_thread(render)
 
 
 class _PoseInput(LeafSystem):

@@ -58,15 +58,21 @@ class DotTracker(LeafSystem):
         self.DeclareVectorOutputPort("image_points", 2 * count, self._calc_image_points,
                                      prerequisites_of_calc={self.xd_ticket()})
 
-    def prime(self, context, image_points: np.ndarray, diameters_px: np.ndarray) -> None:
+    def prime(self, context, image_points: np.ndarray, diameters_px: np.ndarray,
+              image_size_px: tuple[float, float]) -> None:
         """Start a run: every dot at its initial image position (2N), nothing lost, unless
-        a dot is too small to detect (its initial diameter below MIN_DOT_DIAMETER_PX)."""
+        a dot starts outside the image or too small to detect (its initial diameter below
+        MIN_DOT_DIAMETER_PX)."""
         count, frames = self._count, self._frames
         track = np.concatenate([np.tile(image_points, frames + 2), np.zeros(count)])
         context.SetDiscreteState(0, track)
         status = _UNLOST.copy()
+        uv = image_points.reshape(-1, 2)
+        outside = np.flatnonzero(~np.all((uv >= 0.0) & (uv <= image_size_px), axis=1))
         small = np.flatnonzero(~(diameters_px >= MIN_DOT_DIAMETER_PX))
-        if len(small):
+        if len(outside):
+            status[[_LOST_DOT, _LOST_KIND]] = outside[0], LOSS_KINDS.index("outside")
+        elif len(small):
             status[[_LOST_DOT, _LOST_KIND]] = small[0], LOSS_KINDS.index("too_small")
         context.SetDiscreteState(1, status)
 

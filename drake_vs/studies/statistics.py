@@ -7,7 +7,7 @@ import numpy as np
 
 # How a run can end (drake_vs.metrics), in the order the tables and figures show them.
 OUTCOMES = ("converged", "horizon", "features_left_image", "point_behind_camera", "singular",
-            "diverged")
+            "diverged", "estimator_failed", "features_lost")
 
 
 def wilson_interval(successes: int, trials: int, z: float = 1.959964) -> tuple[float, float]:

@@ -1,4 +1,4 @@
-"""What ``drake-vs study --config FILE`` reads: one or both Dask studies, and where to run."""
+"""What ``drake-vs study --config FILE`` reads: one or more Dask studies, and where to run."""
 
 import dataclasses as dc
 from pathlib import Path
@@ -8,19 +8,24 @@ from drake_vs.config_types import check_fields
 from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy
+from drake_vs.studies.rendered import RenderedStudy
 from drake_vs.studies.robustness import RobustnessStudy
 from drake_vs.studies.sweeps import yaml_texts
 
 
 @dc.dataclass
 class StudyFile:
-    """A convergence-domain study and/or a robustness study, and their Dask set-up."""
+    """A convergence-domain study, a robustness study and/or a rendered-camera study, and
+    their Dask set-up."""
 
     # A convergence-domain study (docs/studies/domain.md); None to leave it out (give it,
     # robustness, or both).
     domain: DomainStudy | None = None
     # A robustness study (docs/studies/robustness.md); None to leave it out.
     robustness: RobustnessStudy | None = None
+    # The rendered-camera study, analytic against rendered images
+    # (docs/studies/rendered.md); None to leave it out.
+    rendered: RenderedStudy | None = None
     # Where and how the studies run: a local Dask cluster by default, or a scheduler's.
     dask: DaskConfig = dc.field(default_factory=DaskConfig)
 
@@ -28,12 +33,15 @@ class StudyFile:
         """Raise ConfigError naming the first invalid field of either study or of dask,
         before either study runs."""
         check_fields(self)
-        if self.domain is None and self.robustness is None:
-            raise ConfigError("the study names no study: give domain: and/or robustness:")
+        if self.domain is None and self.robustness is None and self.rendered is None:
+            raise ConfigError("the study names no study: give domain:, robustness: and/or "
+                              "rendered:")
         if self.domain is not None:
             self.domain.validate(prefix="domain.")
         if self.robustness is not None:
             self.robustness.validate(prefix="robustness.")
+        if self.rendered is not None:
+            self.rendered.validate(prefix="rendered.")
         self.dask.validate()
 
 

@@ -31,6 +31,9 @@ ARM_COLUMNS = [
     "min_manipulability", "joint_path_length_rad", "max_joint_speed_fraction",
     "max_tracking_error_linear_mps", "max_tracking_error_angular_radps",
 ]
+# How close a run ended to the goal and how well its camera measured (drake_vs.run_result).
+ACCURACY_COLUMNS = ["final_position_error_m", "final_rotation_error_deg",
+                    "measurement_error_median_px", "measurement_error_p95_px"]
 # The labels of a drawn starting pose (drake_vs.studies.sampling.StartPose.labels).
 POSE_COLUMNS = ["pose", "rotation_deg", "distance_m", "axis_x", "axis_y", "axis_z",
                 "translation_x_m", "translation_y_m", "translation_z_m"]
@@ -40,10 +43,12 @@ SET_COLUMNS = ["set", "pose", "rotation_deg", "distance_m"]
 # The tables the studies write.
 DOMAIN_COLUMNS = POSE_COLUMNS + TABLE_COLUMNS
 ROBUSTNESS_COLUMNS = ["condition", *TABLE_COLUMNS]
+RENDERED_COLUMNS = ["condition", *CONFIG_COLUMNS, *METRIC_COLUMNS, *ACCURACY_COLUMNS,
+                    *EXTRA_COLUMNS]
 ARM_TABLE_COLUMNS = SET_COLUMNS + TABLE_COLUMNS + ARM_COLUMNS
 
 # What a row takes from a run's record (its key is the store's, not the record's).
-_RECORD_COLUMNS = [c for c in TABLE_COLUMNS if c != "key"] + ARM_COLUMNS
+_RECORD_COLUMNS = [c for c in TABLE_COLUMNS if c != "key"] + ACCURACY_COLUMNS + ARM_COLUMNS
 
 
 def run_row(record: dict, key: str, labels: dict | None = None) -> dict:
@@ -55,8 +60,8 @@ def run_row(record: dict, key: str, labels: dict | None = None) -> dict:
         labels: what places the run in its study (e.g. ``{"condition": "noisy"}``).
 
     Returns:
-        The labels, then every column of TABLE_COLUMNS and ARM_COLUMNS (None for a value
-        the record lacks: a free camera has no arm metrics), then ``key``.
+        The labels, then every column of TABLE_COLUMNS, ACCURACY_COLUMNS and ARM_COLUMNS
+        (None for a value the record lacks: a free camera has no arm metrics), then ``key``.
     """
     row = dict(labels or {})
     row |= {column: record.get(column) for column in _RECORD_COLUMNS}

@@ -129,7 +129,7 @@ def test_non_finite_pixels_and_points_behind_the_camera():
     assert np.any(p_CP[:, 2] < 0) and np.any(p_CP[:, 2] > 0)
     with pytest.raises(DegenerateGeometryError, match="in front") as error:
         model.pose(p_CP / p_CP[:, 2:3])
-    assert error.value.reason == "point_behind_camera"
+    assert error.value.reason == "estimator_failed"
 
 
 @pytest.mark.parametrize("law", ["pbvs", "shortest-path"])

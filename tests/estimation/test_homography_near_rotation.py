@@ -9,7 +9,11 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from drake_vs import run_task
-from drake_vs.estimation.homography_decomposition import decompose_with_normal
+from drake_vs.estimation.homography_decomposition import (
+    decompose_and_select,
+    decompose_with_normal,
+)
+from drake_vs.geometry import DegenerateGeometryError
 
 
 def random_plane_homography(rng, translation_scale: float):
@@ -59,3 +63,15 @@ def test_homography_laws_converge_under_noise(law, task, amount, noise, seed):
                       sensor={"noise_std_px": noise, "frame_period_s": 1 / 30,
                               "noise_seed": seed})
     assert result.metrics.termination == "converged", result.termination_message
+
+
+def test_an_estimate_that_fails_is_the_estimators_failure_not_the_geometrys():
+    # Desired-view rays m_D that no candidate normal (nor the reference) puts the plane in
+    # front of: the points would have to lie on both sides of the plane.
+    rng = np.random.default_rng(3)
+    _, _, n, H = random_plane_homography(rng, 0.2)
+    sigma, Vt = np.linalg.svd(H)[1:]
+    m_D = np.array([n, -n, [1.0, 0.0, 0.0]])
+    with pytest.raises(DegenerateGeometryError, match="in front") as error:
+        decompose_and_select(H, sigma, Vt, m_D, n)
+    assert error.value.reason == "estimator_failed"

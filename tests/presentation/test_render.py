@@ -77,3 +77,18 @@ def test_arm_loop_diagram_replaces_the_free_camera_by_the_arm():
                  "arm_kinematics.joint_velocities -> joint_velocities_log"):
         assert any(edge in line for line in structure.splitlines()), edge
     assert (DIAGRAMS / "shortest-path-arm.svg").exists()
+
+
+def test_rendered_loop_diagram_puts_the_tracker_where_the_image_was():
+    structure = diagram_structure(method_diagram("shortest-path", rendered=True)).splitlines()
+    for edge in ("camera_kinematics.X_WC -> camera_frame_pose.X_WC",
+                 "camera_frame_pose.frame_poses -> scene_graph.",
+                 "scene_graph.query -> rgbd_sensor.geometry_query",
+                 "rgbd_sensor.color_image -> dot_tracker.color_image",
+                 "dot_tracker.image_points -> pose_estimator.image_points",
+                 "dot_tracker.image_points -> image_points_log"):
+        assert any(edge in line for line in structure), edge
+    # The analytic image no longer reaches the estimator; the depths still come sampled.
+    assert not any("camera_projection.image_points ->" in line for line in structure)
+    assert any("depths_frames" in line for line in structure)
+    assert (DIAGRAMS / "shortest-path-rendered.svg").exists()

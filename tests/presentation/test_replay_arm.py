@@ -13,9 +13,11 @@ from support.meshcat_html import commands
 from drake_vs import run_task
 from drake_vs.cli import main
 from drake_vs.presentation.replay import (
+    FRUSTUM_DEPTH_M,
     VIEW_HALF_ANGLE_RAD,
     VIEW_WIDTH_TO_HEIGHT,
     replay_html,
+    side_by_side_offset,
     view_for,
 )
 from drake_vs.presentation.replay_arm import JOINT_RADIUS_M
@@ -139,9 +141,12 @@ def test_arm_links_follow_the_logged_joints(arm_commands, arm_runs):
         np.testing.assert_allclose(poses[f"{ARM_ROOT}/camera"][frame], expected[-1] @ X_FC,
                                    atol=1e-9, err_msg=f"camera at frame {frame}")
     assert between > len(frames) // 2  # most frames fall between logged steps
-    # Only the moving bodies and the cameras are animated.
+    # Only the moving bodies and the cameras are animated
+    # (and, on each camera's image plane, the points it measured).
+    views = {f"{root}/camera/view/point_{k}" for root in (ARM_ROOT, FREE_ROOT)
+             for k in range(len(arm.scenario.target.points_O))}
     assert set(poses) == ({f"{ARM_ROOT}/arm/{name}" for name in [*LINKS, "flange"]}
-                          | {f"{ARM_ROOT}/camera", f"{FREE_ROOT}/camera"})
+                          | {f"{ARM_ROOT}/camera", f"{FREE_ROOT}/camera"} | views)
 
 
 def test_arm_camera_is_the_logged_camera(arm_commands, arm_runs):
@@ -220,12 +225,9 @@ def test_view_frames_the_arms(arm_commands, arm_runs):
     for q in arm.joint_positions:
         points += [X[:3, 3] for X in dh_poses(X_WB, q)]
     assert not len(_outside_view(camera, target, np.array(points) + offset))
-    # Far-away things are framed too; without an arm the fixed view of the free cameras.
+    # Far-away things are framed too.
     far = np.array([[0.0, 0.0, 0.0], [0.0, 0.5, -6.0], [3.0, -1.0, 2.0], [-4.0, 2.0, 0.5]])
     assert not len(_outside_view(*view_for(far, 2), far))
-    assert len(_outside_view(*view_for(None, 2), far))
-    np.testing.assert_allclose(np.concatenate(view_for(None, 3)),
-                               [0.0, -7.0, -0.9, 0.0, 0.0, -0.9])
 
 
 def test_free_run_beside_an_arm_is_drawn_as_before(arm_commands, arm_runs):
@@ -276,3 +278,48 @@ def test_replay_command_takes_an_arm(tmp_path, capsys):
     assert capsys.readouterr().err.strip() == (
         "drake-vs: error: unknown arm.mapping 'x'; choose one of: dls, dik")
     assert not (tmp_path / "bad.html").exists()
+
+
+def _filled(camera, target, points) -> float:
+    """How much of the view's height or width (the larger share) the points span."""
+    forward = (target - camera) / np.linalg.norm(target - camera)
+    right = np.cross(forward, [0, 0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    relative = points - camera
+    depth = relative @ forward
+    tangent = math.tan(VIEW_HALF_ANGLE_RAD)
+    horizontal = (relative @ right) / (tangent * VIEW_WIDTH_TO_HEIGHT * depth)
+    vertical = (relative @ up) / (tangent * depth)
+    return max(np.ptp(horizontal), np.ptp(vertical)) / 2
+
+
+def test_side_by_side_free_runs_open_framed_on_their_scenes():
+    runs = [run_task(method, "general-motion", 30.0) for method in ("pbvs", "shortest-path",
+                                                                     "ibvs")]
+    camera, target = _camera_view(commands(replay_html(runs)))
+    scenes = np.vstack([np.vstack([run.p_WC, run.scenario.target.p_OP])
+                        + side_by_side_offset(i, len(runs)) for i, run in enumerate(runs)])
+    assert not len(_outside_view(camera, target, scenes))
+    # The scenes fill most of the view, not a strip in its middle (with the fixed view of
+    # before, 7 m back, they spanned under a third of its width).
+    assert _filled(camera, target, scenes) > 0.6
+
+
+def test_the_camera_view_rides_on_the_frustums_image_plane():
+    run = run_task("pbvs", "general-motion", 30.0, sensor={"frame_period_s": 0.1})
+    found = commands(replay_html([run]))
+    poses = animated_poses(found)
+    camera = run.scenario.camera
+    point = next(path for path in poses if path.endswith("/camera/view/point_0"))
+    checked = 0
+    for frame, X_CP in poses[point].items():
+        time_s = frame / 30
+        if np.any(np.isclose(run.t, time_s, rtol=0.0, atol=1e-6)):
+            continue  # at a logged step's end the measurement changes: either is right
+        checked += 1
+        i = int(np.searchsorted(run.t, time_s)) - 1  # the last logged sample before
+        expected = camera.normalised(run.measured_image_points[i, :2][None])[0]
+        assert X_CP[:3, 3] / X_CP[2, 3] == pytest.approx([*expected, 1.0], abs=1e-9)
+        assert X_CP[2, 3] == pytest.approx(FRUSTUM_DEPTH_M)
+    assert checked > len(poses[point]) // 2

@@ -1,6 +1,8 @@
 """Servo runs that see rendered pixels (``sensor: {rendered: true}``): convergence, a dot that
 leaves the image, and the errors of what cannot be rendered."""
 
+import threading
+
 import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RotationMatrix
@@ -10,7 +12,7 @@ from drake_vs.api import run_task
 from drake_vs.camera_realism import DEFAULT_RENDERED_FRAME_PERIOD_S
 from drake_vs.config import ConfigError
 from drake_vs.rendering import scene
-from drake_vs.rendering.scene import sphere_image
+from drake_vs.rendering.sphere_image import sphere_image
 
 RENDERED = {"rendered": True}
 
@@ -117,3 +119,26 @@ def test_a_goal_whose_image_is_outside_is_not_touched_by_the_plate():
     front = scene.plate_behind(scene.Target(), RigidTransform([0.0, 0.0, 1.5]), 0.02)
     assert behind.X_OP.translation()[2] > 0.05 + 0.02
     assert front.X_OP.translation()[2] < -0.05 - 0.02
+
+
+def test_a_dot_outside_the_image_at_the_start_ends_the_run_at_once():
+    # The paper's y-axis rotation of 30° on its infinite image plane starts with three
+    # points off the 1024-pixel image: a camera that sees pixels cannot start.
+    result = run_task("pbvs", "y-axis-rotation", 30.0, sensor=RENDERED)
+    assert result.metrics.termination == "features_lost"
+    assert result.termination_message == "dot 1 is outside the image at the start at t = 0 s"
+
+
+def test_runs_in_other_threads_render_in_one_and_agree(capfd):
+    # A Dask worker may run successive tasks in different threads; VTK's EGL context is
+    # current in one thread only.
+    found = []
+    for _ in range(2):
+        thread = threading.Thread(target=lambda: found.append(run_task(
+            "pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED).summary()))
+        thread.start()
+        thread.join()
+    assert found[0]["termination"] == "converged"
+    assert {k: v for k, v in found[0].items() if k != "wall_time_s"} == {
+        k: v for k, v in found[1].items() if k != "wall_time_s"}
+    assert "eglMakeCurrent" not in capfd.readouterr().err
