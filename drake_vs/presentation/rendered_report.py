@@ -9,6 +9,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patches import Patch
 
 from drake_vs.presentation.style import law_colour, law_name, save_figure
 from drake_vs.studies.rendered import RenderedStudy
@@ -43,22 +44,22 @@ def rendered_figures(study: RenderedStudy, rows: list[dict], folder: Path) -> li
         offset = (i - (len(labels) - 1) / 2) * width
         hatch = None if i == 0 else "//"
         colours = [law_colour(method) for method in study.methods]
-        rates.bar(x + offset, rate, width, color=colours, hatch=hatch, edgecolor="black",
-                  label=label)
-        times.bar(x + offset, time, width, color=colours, hatch=hatch, edgecolor="black",
-                  label=label)
+        rates.bar(x + offset, rate, width, color=colours, hatch=hatch, edgecolor="black")
+        times.bar(x + offset, time, width, color=colours, hatch=hatch, edgecolor="black")
         median = [_median([r["measurement_error_median_px"] for r in m]) for m in mine]
         p95 = [_median([r["measurement_error_p95_px"] for r in m]) for m in mine]
         errors.bar(x + offset, p95, width, color="lightgrey", hatch=hatch, edgecolor="black")
-        errors.bar(x + offset, median, width, color=colours, hatch=hatch, edgecolor="black",
-                   label=label)
+        errors.bar(x + offset, median, width, color=colours, hatch=hatch, edgecolor="black")
     for axis, title in ((rates, "success rate"), (times, "median time to convergence (s)"),
                         (errors, "measurement error (px): median, 95th percentile (grey)")):
         axis.set_xticks(x, [law_name(m) for m in study.methods], rotation=30, ha="right",
                         fontsize=8)
         axis.set_title(title, fontsize=10)
-        axis.legend(fontsize=7)
     rates.set_ylim(0, 1.05)
+    figure.legend(handles=[Patch(facecolor="white", edgecolor="black",
+                                 hatch=None if i == 0 else "//", label=label)
+                           for i, label in enumerate(labels)],
+                  loc="outside upper center", ncols=len(labels), fontsize=8)
     return save_figure(figure, folder / "rendered")
 
 

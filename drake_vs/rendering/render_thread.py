@@ -4,9 +4,7 @@ and run (docs/camera-realism.md#rendered-images)."""
 import queue
 import threading
 from collections.abc import Callable
-from typing import TypeVar
-
-T = TypeVar("T")
+from typing import Any
 
 
 class _RenderThread:
@@ -20,7 +18,7 @@ class _RenderThread:
         self._calls: queue.SimpleQueue = queue.SimpleQueue()
         self._thread: threading.Thread | None = None
 
-    def run(self, function: Callable[[], T]) -> T:
+    def run(self, function: Callable[[], Any]) -> Any:
         """``function()`` in the thread (the caller waits); its result or its exception."""
         if threading.current_thread() is self._thread:
             return function()
@@ -48,7 +46,7 @@ class _RenderThread:
 _RENDER_THREAD = _RenderThread()
 
 
-def in_render_thread(function: Callable[[], T]) -> T:
+def in_render_thread(function: Callable[[], Any]) -> Any:
     """``function()`` in the process's one rendering thread, where every rendered loop and
     view is built, initialised and run (the caller waits)."""
     return _RENDER_THREAD.run(function)
