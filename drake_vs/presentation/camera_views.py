@@ -38,15 +38,15 @@ def camera_views(result: RunResult, times: list[float] | None = None):
         axis.imshow(view.render(X_WC)[..., :3])
         measured = result.measured_image_points[i].reshape(-1, 2)
         true = result.image_points[i].reshape(-1, 2)
-        axis.plot(goal[:, 0], goal[:, 1], "+", color="tab:green", markersize=10,
+        axis.plot(goal[:, 0], goal[:, 1], "+", color="green", markersize=10,
                   label="goal")
-        axis.plot(true[:, 0], true[:, 1], "o", color="tab:blue", fillstyle="none",
+        axis.plot(true[:, 0], true[:, 1], "o", color="blue", fillstyle="none",
                   markersize=9, label="true image")
-        axis.plot(measured[:, 0], measured[:, 1], "x", color="tab:red", markersize=7,
+        axis.plot(measured[:, 0], measured[:, 1], "x", color="red", markersize=7,
                   label="tracked")
         for k, (u, v) in enumerate(measured):
             axis.annotate(str(k), (u, v), xytext=(6, 6), textcoords="offset points",
-                          color="tab:red", fontsize=7)
+                          color="red", fontsize=7)
         axis.set_title(f"t = {result.t[i]:.2f} s", fontsize=9)
         axis.set_xlabel("u (px)")
         axis.set_ylabel("v (px)")

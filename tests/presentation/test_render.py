@@ -7,6 +7,7 @@ from drake_vs.methods import METHODS
 from drake_vs.presentation.render import (
     ARM_DIAGRAMS,
     OVERVIEW_STEM,
+    RENDERED_DIAGRAMS,
     diagram_structure,
     diagram_variants,
     method_diagram,
@@ -64,7 +65,8 @@ def test_stale_detection(tmp_path):
     (tmp_path / "shortest-path.svg").unlink()
     assert stale_method_diagrams(tmp_path) == ["pbvs", "shortest-path"]
     assert sorted(p.stem for p in tmp_path.glob("*.svg")) == sorted(
-        (set(diagram_variants()) | set(ARM_DIAGRAMS) | {OVERVIEW_STEM}) - {"shortest-path"})
+        (set(diagram_variants()) | set(ARM_DIAGRAMS) | set(RENDERED_DIAGRAMS)
+         | {OVERVIEW_STEM}) - {"shortest-path"})
 
 
 def test_arm_loop_diagram_replaces_the_free_camera_by_the_arm():

@@ -5,6 +5,7 @@ import io
 import math
 
 from drake_vs.studies.tables import (
+    ACCURACY_COLUMNS,
     ARM_COLUMNS,
     ARM_TABLE_COLUMNS,
     DOMAIN_COLUMNS,
@@ -37,8 +38,9 @@ def test_a_row_is_labels_then_the_record_then_the_key():
     for column in TABLE_COLUMNS[:-1]:
         assert row[column] == RECORD[column], column
     assert all(row[column] is None for column in ARM_COLUMNS)  # a free camera
+    assert all(row[column] is None for column in ACCURACY_COLUMNS)  # an older record
     assert "wall_time_s" not in row and "termination_message" not in row
-    assert len(row) == 1 + len(TABLE_COLUMNS) + len(ARM_COLUMNS)
+    assert len(row) == 1 + len(TABLE_COLUMNS) + len(ACCURACY_COLUMNS) + len(ARM_COLUMNS)
 
 
 def test_an_arm_row_carries_the_arm_metrics_and_an_unreachable_start_has_none():
