@@ -1,6 +1,7 @@
 """``drake-vs study``: convergence-domain, robustness and rendered-camera studies on Dask, with
 their tables, figures and reports."""
 
+import functools
 import math
 from pathlib import Path
 
@@ -204,20 +205,18 @@ def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
             folder, rows, DOMAIN_COLUMNS,
             lambda rows, figures: domain_figures(domain, rows, figures),
             lambda rows, figures: domain_report(domain, rows, figures))
-    if (robustness := study.robustness) is not None:
-        folder = Path(out) / "robustness"
-        rows = run_robustness_study(robustness, results_dir=folder, dask=study.dask,
-                                    client=client)
+    # The robustness and rendered-camera studies: conditions × starts × laws, each with its
+    # own table, figures and report.
+    conditions = (("robustness", study.robustness, ROBUSTNESS_COLUMNS, robustness_figures,
+                   robustness_report),
+                  ("rendered", study.rendered, RENDERED_COLUMNS, rendered_figures,
+                   rendered_report))
+    for name, chosen, columns, figures_of, report_of in conditions:
+        if chosen is None:
+            continue
+        folder = Path(out) / name
+        rows = run_robustness_study(chosen, results_dir=folder, dask=study.dask, client=client)
         written += _write_study(
-            folder, rows, ROBUSTNESS_COLUMNS,
-            lambda rows, figures: robustness_figures(robustness, rows, figures),
-            lambda rows, figures: robustness_report(robustness, rows, figures))
-    if (rendered := study.rendered) is not None:
-        folder = Path(out) / "rendered"
-        rows = run_robustness_study(rendered, results_dir=folder, dask=study.dask,
-                                    client=client)
-        written += _write_study(
-            folder, rows, RENDERED_COLUMNS,
-            lambda rows, figures: rendered_figures(rendered, rows, figures),
-            lambda rows, figures: rendered_report(rendered, rows, figures))
+            folder, rows, columns,
+            functools.partial(figures_of, chosen), functools.partial(report_of, chosen))
     return written

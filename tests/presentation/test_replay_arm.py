@@ -202,8 +202,9 @@ def _camera_view(found: list[dict]) -> tuple[np.ndarray, np.ndarray]:
     return drake(position), drake(target)
 
 
-def _outside_view(camera, target, points) -> np.ndarray:
-    """The points outside a 75° (vertical) by 4:3 view from camera towards target."""
+def _in_view(camera, target, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each point's depth and its horizontal and vertical place in a 75° (vertical) by 4:3
+    view from camera towards target, as fractions of the half-width and half-height."""
     forward = (target - camera) / np.linalg.norm(target - camera)
     right = np.cross(forward, [0, 0, 1.0])
     right /= np.linalg.norm(right)
@@ -211,8 +212,14 @@ def _outside_view(camera, target, points) -> np.ndarray:
     relative = points - camera
     depth = relative @ forward
     tangent = math.tan(VIEW_HALF_ANGLE_RAD)
-    inside = ((depth > 0) & (np.abs(relative @ up) < tangent * depth)
-              & (np.abs(relative @ right) < tangent * VIEW_WIDTH_TO_HEIGHT * depth))
+    return (depth, (relative @ right) / (tangent * VIEW_WIDTH_TO_HEIGHT * depth),
+            (relative @ up) / (tangent * depth))
+
+
+def _outside_view(camera, target, points) -> np.ndarray:
+    """The points outside a 75° (vertical) by 4:3 view from camera towards target."""
+    depth, horizontal, vertical = _in_view(camera, target, points)
+    inside = (depth > 0) & (np.abs(horizontal) < 1) & (np.abs(vertical) < 1)
     return points[~inside]
 
 
@@ -282,15 +289,7 @@ def test_replay_command_takes_an_arm(tmp_path, capsys):
 
 def _filled(camera, target, points) -> float:
     """How much of the view's height or width (the larger share) the points span."""
-    forward = (target - camera) / np.linalg.norm(target - camera)
-    right = np.cross(forward, [0, 0, 1.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
-    relative = points - camera
-    depth = relative @ forward
-    tangent = math.tan(VIEW_HALF_ANGLE_RAD)
-    horizontal = (relative @ right) / (tangent * VIEW_WIDTH_TO_HEIGHT * depth)
-    vertical = (relative @ up) / (tangent * depth)
+    _, horizontal, vertical = _in_view(camera, target, points)
     return max(np.ptp(horizontal), np.ptp(vertical)) / 2
 
 
