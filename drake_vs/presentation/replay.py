@@ -1,12 +1,12 @@
 """A 3-D replay of runs with Drake's Meshcat, saved as one self-contained HTML file.
 
 The target (its points and its plane's outline), and for each run a camera drawn as a
-frustum with its axes and, on the frustum's image plane, its view (the points it measured and
-the goal image), the path of its centre and the straight segment from its start to the goal,
-animated along the logged trajectory. The view opens framed on the scenes. Several runs of
-one task sit side by side in one file, each law in its colour (``presentation.style``), with a
-legend. A run made on an arm
-also shows the arm, animated along its logged joint trajectory (``replay_arm``).
+frustum with its axes and, on the frustum's image plane, its view (the points it measured
+and the goal image), the path of its centre and the straight segment from its start to the
+goal, animated along the logged trajectory; beside the scene, a panel of each camera's view
+(``replay_view``). The view opens framed on the scenes. Several runs of one task sit side by
+side in one file, each law in its colour (``presentation.style``), with a legend. A run made
+on an arm also shows the arm, animated along its logged joint trajectory (``replay_arm``).
 ``Meshcat.StaticHtml()`` inlines the viewer and every command, so the file opens offline.
 """
 
@@ -24,6 +24,7 @@ from drake_vs.dense_output import step_of
 from drake_vs.diagram import X_WO
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.replay_arm import arm_path, arm_shown, draw_arm
+from drake_vs.presentation.replay_view import camera_view_panel, measured_at
 from drake_vs.presentation.style import law_colour, law_name, law_rgb
 from drake_vs.simulate import RunResult
 
@@ -135,12 +136,11 @@ def _draw_camera_view(meshcat: Meshcat, animation: MeshcatAnimation, root: str,
     for k, uv in enumerate(result.s_star.reshape(-1, 2)):
         meshcat.SetObject(f"{root}/camera/view/goal_{k}", Sphere(0.004), Rgba(0, 0.6, 0, 0.5))
         meshcat.SetTransform(f"{root}/camera/view/goal_{k}", RigidTransform(on_image_plane(uv)))
-    measured = result.measured_image_points.reshape(len(result.t), -1, 2)
+    measured = measured_at(result, times)
     for k in range(measured.shape[1]):
         meshcat.SetObject(f"{root}/camera/view/point_{k}", Sphere(0.003), Rgba(0.8, 0, 0, 1))
-    for frame, time_s in enumerate(times):
-        i = max(int(np.searchsorted(result.t, time_s, side="right")) - 1, 0)
-        for k, uv in enumerate(measured[i]):
+    for frame, points in enumerate(measured):
+        for k, uv in enumerate(points):
             if np.all(np.isfinite(uv)):
                 animation.SetTransform(frame, f"{root}/camera/view/point_{k}",
                                        RigidTransform(on_image_plane(uv)))
@@ -236,7 +236,8 @@ def replay_html(results: list[RunResult]) -> str:
         html = meshcat.StaticHtml()
     finally:
         del meshcat
-    return html.replace("</body>", _legend(results) + "\n</body>", 1)
+    overlay = _legend(results) + camera_view_panel(results, times, FRAMES_PER_SECOND)
+    return html.replace("</body>", overlay + "\n</body>", 1)
 
 
 def write_replay(path: Path, results: list[RunResult]) -> Path:

@@ -1,6 +1,7 @@
 """The Meshcat replay: self-contained, animated, the logged path; and, where Chromium is
 installed, rendered in a real browser (the arm's drawing: test_replay_arm.py)."""
 
+import json
 import re
 import shutil
 import subprocess
@@ -14,7 +15,8 @@ from support.meshcat_html import commands
 
 from drake_vs import run_task
 from drake_vs.presentation.replay import TARGET_COLOUR, replay_html, write_replay
-from drake_vs.presentation.style import law_rgb
+from drake_vs.presentation.replay_view import MEASURED_COLOUR
+from drake_vs.presentation.style import hex_rgb, law_rgb
 
 LAWS = ("pbvs", "ibvs", "2.5d")
 
@@ -112,3 +114,21 @@ def test_replay_renders_in_a_browser(html, tmp_path):
         centres.append(found[:, 1].mean())
     # Side by side, left to right in the order given.
     assert centres == sorted(centres)
+    # The camera views' panel, bottom right: each run's measured points.
+    assert len(pixels_of(hex_rgb(MEASURED_COLOUR))) > 3 * len(LAWS)
+
+
+def test_the_camera_view_panel_follows_the_measured_points(runs, html):
+    panel = json.loads(re.search(r"const runs = (\[.*?\]);\n", html).group(1))
+    times = np.arange(len(panel[0])) / 30
+    for run, frames in zip(runs, panel, strict=True):
+        assert len(frames) == len(panel[0])
+        for frame, time_s in zip(frames, times, strict=True):
+            if np.any(np.isclose(run.t, time_s, rtol=0.0, atol=1e-6)):
+                continue  # at a logged step's end the measurement changes: either is right
+            i = int(np.searchsorted(run.t, time_s)) - 1  # the last logged sample before
+            assert np.array(frame, dtype=float) == pytest.approx(
+                run.measured_image_points[i].reshape(-1, 2), abs=0.01)
+    # Drawn at the first frame before any script runs.
+    u, v = runs[0].measured_image_points[0, :2]
+    assert f'id="drake-vs-view-0-0" cx="{u:.1f}" cy="{v:.1f}"' in html
