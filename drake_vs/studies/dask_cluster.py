@@ -144,6 +144,22 @@ class IgnoreInterrupts(WorkerPlugin):
             signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+class _CancelRaceFilter(logging.Filter):
+    """Drops the NameError that distributed's ``sync`` logs (through tornado) when Ctrl-C
+    comes before its coroutine has made its future: its ``cancel`` reads that future unset.
+    The interrupt itself goes on as usual; the log would add a traceback to the one line."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        error = record.exc_info[1] if record.exc_info else None
+        return not (isinstance(error, NameError) and "'future'" in str(error))
+
+
+def _quiet_cancel_race() -> None:
+    logger = logging.getLogger("tornado.application")
+    if not any(isinstance(f, _CancelRaceFilter) for f in logger.filters):
+        logger.addFilter(_CancelRaceFilter())
+
+
 def connect(config: DaskConfig) -> Client:
     """A Dask client: to ``config.scheduler``, or to a new LocalCluster (MEMORY_POLICY)
     whose processes ignore Ctrl-C (the study closes the cluster on one).
@@ -152,6 +168,7 @@ def connect(config: DaskConfig) -> Client:
         ConfigError: for an invalid config, or a scheduler that does not answer in time.
     """
     config.validate()
+    _quiet_cancel_race()
     timeout = f"{config.connect_timeout_s}s"
     if config.scheduler is None:
         # Each nanny reads its terminate fraction once, when it is made (here); each worker
