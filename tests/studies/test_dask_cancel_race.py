@@ -18,14 +18,18 @@ def logged(caplog, error: Exception) -> bool:
 
 def test_only_the_cancel_race_is_dropped(caplog):
     caplog.set_level(logging.ERROR)
-    race = NameError("cannot access free variable 'future' where it is not associated with a "
-                     "value in enclosing scope")
-    assert logged(caplog, race)  # before a study connects, tornado's log is untouched
-    dask_cluster._quiet_cancel_race()
-    dask_cluster._quiet_cancel_race()  # once only
     logger = logging.getLogger("tornado.application")
-    assert len(logger.filters) == 1
-    assert not logged(caplog, race)
-    assert logged(caplog, NameError("name 'x' is not defined"))
-    assert logged(caplog, ValueError("'future'"))
+    before = list(logger.filters)  # a study earlier in this process may have connected
     logger.filters.clear()
+    try:
+        race = NameError("cannot access free variable 'future' where it is not associated "
+                         "with a value in enclosing scope")
+        assert logged(caplog, race)  # until a study connects, tornado's log is untouched
+        dask_cluster._quiet_cancel_race()
+        dask_cluster._quiet_cancel_race()  # once only
+        assert len(logger.filters) == 1
+        assert not logged(caplog, race)
+        assert logged(caplog, NameError("name 'x' is not defined"))
+        assert logged(caplog, ValueError("'future'"))
+    finally:
+        logger.filters[:] = before
