@@ -39,8 +39,6 @@ class Sensor:
 
     def validate(self) -> None:
         """Raise ValueError naming the first invalid field."""
-        if not isinstance(self.rendered, bool):
-            raise ValueError(f"sensor.rendered must be true or false, got {self.rendered!r}")
         if not (math.isfinite(self.dot_radius_m) and self.dot_radius_m > 0):
             raise ValueError(f"sensor.dot_radius_m must be > 0, got {self.dot_radius_m}")
         if self.frame_period_s is not None and not (

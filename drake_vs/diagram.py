@@ -29,8 +29,9 @@ from drake_vs.estimation import (
     TruePoseEstimator,
 )
 from drake_vs.kinematics import CameraKinematics
-from drake_vs.measurement import add_measurement, add_projection, dot_diameters_px
+from drake_vs.measurement import add_measurement, add_projection
 from drake_vs.projection import CameraProjection
+from drake_vs.rendering.sphere_image import dot_diameters_px
 from drake_vs.rendering.tracker import DotTracker
 from drake_vs.tasks import initial_pose
 
@@ -102,7 +103,9 @@ class ServoLoop:
             depths = self.projection.GetOutputPort("depths").Eval(projection_context)
             self.tracker.prime(self.tracker.GetMyMutableContextFromRoot(root_context),
                                self.projection.GetOutputPort("image_points").Eval(
-                                   projection_context), dot_diameters_px(scenario, depths),
+                                   projection_context),
+                               dot_diameters_px(scenario.camera.focal_px,
+                                                scenario.sensor.dot_radius_m, depths),
                                tuple(scenario.camera.image_size_px))
         for name, stage in self.sensor_stages:
             value = self.projection.GetOutputPort(name).Eval(projection_context)

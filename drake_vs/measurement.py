@@ -4,7 +4,6 @@ tracker finds in rendered images."""
 
 import dataclasses as dc
 
-import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
 from pydrake.systems.primitives import DiscreteTimeDelay, ZeroOrderHold
@@ -77,7 +76,3 @@ def add_measurement(builder: DiagramBuilder, scenario: Scenario, projection: Cam
     sources["image_points"] = tracker.get_output_port()
     return Measurement(sources, stages, tracker)
 
-
-def dot_diameters_px(scenario: Scenario, depths: np.ndarray) -> np.ndarray:
-    """Each rendered dot's diameter in the image, px, at these depths (2 f R / Z)."""
-    return 2.0 * scenario.camera.focal_px * scenario.sensor.dot_radius_m / np.asarray(depths)

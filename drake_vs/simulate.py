@@ -48,10 +48,20 @@ class ServoRunner:
     """
 
     def __init__(self, scenario: Scenario) -> None:
-        self.loop = make_diagram(scenario=scenario)
-        self.simulator = Simulator(self.loop.diagram)
+        # A rendered loop is built and run in the process's rendering thread: VTK's EGL
+        # context works only in the thread that made it.
+        self._rendered = scenario.sensor.rendered
+        self.loop, self.simulator = self._in_its_thread(lambda: self._build(scenario))
         self._simulator_config = scenario.simulator_config
         self._key = loop_key(scenario)
+
+    @staticmethod
+    def _build(scenario: Scenario) -> tuple[ServoLoop, Simulator]:
+        loop = make_diagram(scenario=scenario)
+        return loop, Simulator(loop.diagram)
+
+    def _in_its_thread(self, function):
+        return in_render_thread(function) if self._rendered else function()
 
     def run(self, scenario: Scenario) -> RunResult:
         """Simulate ``scenario`` (the loop's, but for its start) and compute its metrics."""
@@ -59,8 +69,11 @@ class ServoRunner:
             raise ValueError("this ServoRunner's loop was built for another scenario")
         return self._run(scenario)
 
-    @np.errstate(over="ignore", invalid="ignore", divide="ignore")  # reasons, not warnings
     def _run(self, scenario: Scenario) -> RunResult:
+        return self._in_its_thread(lambda: self._simulate(scenario))
+
+    @np.errstate(over="ignore", invalid="ignore", divide="ignore")  # reasons, not warnings
+    def _simulate(self, scenario: Scenario) -> RunResult:
         wall_start = time.perf_counter()
         loop, simulator = self.loop, self.simulator
         start = loop.start_of(scenario)
@@ -110,8 +123,6 @@ def run(*, scenario: Scenario) -> RunResult:
         raise ConfigError(f"run needs a Scenario, got {type(scenario).__name__}")
     scenario.validate()
     scenario = plain(scenario)  # numpy scalars as Python numbers
-    if scenario.sensor.rendered:  # built and run where every render of this process runs
-        return in_render_thread(lambda: runner_for(scenario)._run(scenario))
     return runner_for(scenario)._run(scenario)
 
 

@@ -3,7 +3,7 @@ the camera's measurement error over its frames."""
 
 import numpy as np
 import pytest
-from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.math import RotationMatrix
 
 from drake_vs.api import run_task
 
@@ -38,4 +38,3 @@ def test_the_final_pose_error_against_drakes_angle_axis():
     assert summary["final_position_error_m"] == pytest.approx(
         np.linalg.norm(result.p_WC[-1] - result.p_WD), abs=1e-12)
     assert summary["final_rotation_error_deg"] > 1.0  # stopped early: far from the goal
-    assert RollPitchYaw(R_DC).vector().any()

@@ -5,6 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
+from drake_vs.presentation.replay_view import sample_at
 from drake_vs.presentation.style import law_name
 from drake_vs.rendering.scene import TargetView
 from drake_vs.simulate import RunResult
@@ -32,8 +33,7 @@ def camera_views(result: RunResult, times: list[float] | None = None):
     figure, axes = plt.subplots(1, len(chosen), figsize=(4 * len(chosen), 4.3),
                                 layout="constrained", squeeze=False)
     goal = result.s_star.reshape(-1, 2)
-    for axis, time_s in zip(axes[0], chosen, strict=True):
-        i = max(int(np.searchsorted(result.t, time_s, side="right")) - 1, 0)
+    for axis, i in zip(axes[0], sample_at(result, chosen), strict=True):
         X_WC = RigidTransform(RotationMatrix(result.R_WC[i]), result.p_WC[i])
         axis.imshow(view.render(X_WC)[..., :3])
         measured = result.measured_image_points[i].reshape(-1, 2)

@@ -15,11 +15,15 @@ PANEL_WIDTH_PX = 130
 GOAL_COLOUR, MEASURED_COLOUR = "#000000", "#ff00ff"
 
 
+def sample_at(result: RunResult, times: np.ndarray) -> np.ndarray:
+    """The index of the last logged sample at or before each time (the first before the
+    start)."""
+    return np.maximum(np.searchsorted(result.t, times, side="right") - 1, 0)
+
+
 def measured_at(result: RunResult, times: np.ndarray) -> np.ndarray:
-    """The measured image points (frames × N × 2) held at each time: the last logged sample
-    at or before it."""
-    index = np.maximum(np.searchsorted(result.t, times, side="right") - 1, 0)
-    return result.measured_image_points[index].reshape(len(times), -1, 2)
+    """The measured image points (frames × N × 2) held at each time."""
+    return result.measured_image_points[sample_at(result, times)].reshape(len(times), -1, 2)
 
 
 def _svg(result: RunResult, frames: np.ndarray, run: int) -> str:

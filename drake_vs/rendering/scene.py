@@ -33,6 +33,7 @@ from drake_vs.camera import PinholeCamera, Target
 from drake_vs.errors import ConfigError
 from drake_vs.rendering.dots import MIN_DOT_DIAMETER_PX
 from drake_vs.rendering.render_thread import in_render_thread
+from drake_vs.rendering.sphere_image import dot_diameters_px
 
 RENDERER = "vtk"
 DOT_RGBA = Rgba(0.05, 0.05, 0.05, 1.0)
@@ -212,8 +213,8 @@ def check_rendered_goal(camera: PinholeCamera, target: Target, X_OD: RigidTransf
     """Raise ConfigError unless the camera can be rendered and the dots, seen from the goal,
     are large enough to detect (MIN_DOT_DIAMETER_PX across, 2 f R / Z)."""
     image_size(camera)
-    depths = X_OD.inverse().multiply(target.p_OP.T)[2]
-    diameters = 2.0 * camera.focal_px * dot_radius_m / depths
+    diameters = dot_diameters_px(camera.focal_px, dot_radius_m,
+                                 X_OD.inverse().multiply(target.p_OP.T)[2])
     smallest = int(np.argmin(diameters))
     if not diameters[smallest] >= MIN_DOT_DIAMETER_PX:
         raise ConfigError(

@@ -8,6 +8,12 @@ import numpy as np
 from drake_vs.camera import PinholeCamera
 
 
+def dot_diameters_px(focal_px: float, radius_m: float, depths: np.ndarray) -> np.ndarray:
+    """Each sphere's diameter in the image, px, at these depths: 2 f R / Z (its minor axis,
+    to first order in R / Z)."""
+    return 2.0 * focal_px * radius_m / np.asarray(depths, dtype=float)
+
+
 @dc.dataclass(frozen=True)
 class SphereImage:
     """The ellipse that is a sphere's image: centres (N×2 px), semi-axes along the radial

@@ -65,7 +65,7 @@ class DotTracker(LeafSystem):
         MIN_DOT_DIAMETER_PX)."""
         count, frames = self._count, self._frames
         track = np.concatenate([np.tile(image_points, frames + 2), np.zeros(count)])
-        context.SetDiscreteState(0, track)
+        context.SetDiscreteState(self._track, track)
         status = _UNLOST.copy()
         uv = image_points.reshape(-1, 2)
         outside = np.flatnonzero(~np.all((uv >= 0.0) & (uv <= image_size_px), axis=1))
@@ -74,25 +74,25 @@ class DotTracker(LeafSystem):
             status[[_LOST_DOT, _LOST_KIND]] = outside[0], LOSS_KINDS.index("outside")
         elif len(small):
             status[[_LOST_DOT, _LOST_KIND]] = small[0], LOSS_KINDS.index("too_small")
-        context.SetDiscreteState(1, status)
+        context.SetDiscreteState(self._status, status)
 
     def lost(self, context) -> tuple[Loss, float] | None:
         """The dot lost in this run and the time of the frame that lost it, or None."""
-        status = context.get_discrete_state(1).value()
+        status = context.get_discrete_state(self._status).value()
         if status[_LOST_DOT] < 0:
             return None
         return (Loss(int(status[_LOST_DOT]), LOSS_KINDS[int(status[_LOST_KIND])],
                      int(status[_LOST_OTHER])), float(status[_LOST_TIME]))
 
     def _calc_image_points(self, context, output) -> None:
-        output.SetFromVector(context.get_discrete_state(0).value()[:2 * self._count])
+        output.SetFromVector(context.get_discrete_state(self._track).value()[:2 * self._count])
 
     def _update(self, context, discrete_state) -> None:
-        status = context.get_discrete_state(1).value().copy()
+        status = context.get_discrete_state(self._status).value().copy()
         if status[_LOST_DOT] >= 0:
             return
         count, frames = self._count, self._frames
-        track = context.get_discrete_state(0).value()
+        track = context.get_discrete_state(self._track).value()
         current = track[2 * count * frames:][:2 * count].reshape(count, 2)
         previous = track[2 * count * (frames + 1):][:2 * count].reshape(count, 2)
         first = status[_FRAMES] == 0
@@ -103,13 +103,13 @@ class DotTracker(LeafSystem):
         if loss is not None:
             status[[_LOST_DOT, _LOST_KIND, _LOST_OTHER, _LOST_TIME]] = (
                 loss.dot, LOSS_KINDS.index(loss.kind), loss.other, context.get_time())
-            discrete_state.set_value(1, status)
+            discrete_state.set_value(self._status, status)
             return
         frame = round(context.get_time() / self._period)
         measured = centroids.reshape(-1) + self._noise(frame)
         history = np.concatenate([track[2 * count:2 * count * frames], measured])
-        discrete_state.set_value(0, np.concatenate(
+        discrete_state.set_value(self._track, np.concatenate(
             [history, centroids.reshape(-1), current.reshape(-1), new_areas]))
         status[_FRAMES] += 1
-        discrete_state.set_value(1, status)
+        discrete_state.set_value(self._status, status)
 

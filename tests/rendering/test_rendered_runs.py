@@ -11,6 +11,8 @@ from drake_vs import cli
 from drake_vs.api import run_task
 from drake_vs.camera_realism import DEFAULT_RENDERED_FRAME_PERIOD_S
 from drake_vs.config import ConfigError
+from drake_vs.presentation.camera_views import camera_views
+from drake_vs.presentation.plots import write_plots
 from drake_vs.rendering import scene
 from drake_vs.rendering.sphere_image import sphere_image
 
@@ -113,7 +115,7 @@ def test_a_rendered_camera_at_640_by_480():
     assert final_pose_error(result)[0] < 5e-3
 
 
-def test_a_goal_whose_image_is_outside_is_not_touched_by_the_plate():
+def test_the_plate_lies_behind_the_dots_whichever_side_the_goal_is_on():
     # The plate sits behind the dots seen from the goal, whichever side the goal is on.
     behind = scene.plate_behind(scene.Target(), RigidTransform([0.0, 0.0, -1.5]), 0.02)
     front = scene.plate_behind(scene.Target(), RigidTransform([0.0, 0.0, 1.5]), 0.02)
@@ -142,3 +144,22 @@ def test_runs_in_other_threads_render_in_one_and_agree(capfd):
     assert {k: v for k, v in found[0].items() if k != "wall_time_s"} == {
         k: v for k, v in found[1].items() if k != "wall_time_s"}
     assert "eglMakeCurrent" not in capfd.readouterr().err
+
+
+def test_plot_draws_the_rendered_views_at_the_chosen_times(tmp_path):
+    result = run_task("pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED)
+    figure = camera_views(result, [0.0, 1.0, 99.0])
+    titles = [axis.get_title() for axis in figure.axes]
+    # Each view is the last logged sample at or before its time (the end for a later one).
+    held = [result.t[np.searchsorted(result.t, time_s, side="right") - 1]
+            for time_s in (0.0, 1.0, result.t[-1])]
+    assert titles == [f"t = {time_s:.2f} s" for time_s in held]
+    image = figure.axes[0].get_images()[0].get_array()
+    assert image.shape[:2] == (1024, 1024)
+    # The tracked points are drawn where the camera measured them.
+    tracked = next(line for line in figure.axes[1].get_lines() if line.get_label() == "tracked")
+    i = int(np.searchsorted(result.t, 1.0, side="right")) - 1
+    assert np.column_stack(tracked.get_data()) == pytest.approx(
+        result.measured_image_points[i].reshape(-1, 2))
+    names = [path.name for path in write_plots(result, tmp_path, view_times=[0.5])]
+    assert "camera_views.png" in names and "camera_views.svg" in names
