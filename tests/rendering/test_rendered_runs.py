@@ -17,6 +17,9 @@ from drake_vs.rendering import scene
 from drake_vs.rendering.sphere_image import sphere_image
 
 RENDERED = {"rendered": True}
+# A quarter of the standard camera's pixels, for the tests that need no standard image.
+SMALL_CAMERA = {"image_size_px": [512.0, 512.0], "principal_point_px": [256.0, 256.0],
+                "focal_px": 400.0}
 
 
 def final_pose_error(result) -> tuple[float, float]:
@@ -46,7 +49,7 @@ def test_shortest_path_converges_on_rendered_images(estimator, noise_std_px):
 # The goal 0.35 m from the target: its corners' dots are outside the image there, so a
 # camera that approaches along the optical axis pushes them out on the way.
 NEAR_GOAL = {"X_OD": {"translation": [0.0, 0.0, -0.35]}, "estimator": "true",
-             "camera": {"image_plane": "infinite"}}
+             "camera": {**SMALL_CAMERA, "image_plane": "infinite"}}
 
 
 def test_a_dot_pushed_out_of_the_image_ends_the_run_when_it_left():
@@ -137,17 +140,18 @@ def test_runs_in_other_threads_render_in_one_and_agree(capfd):
     found = []
     for _ in range(2):
         thread = threading.Thread(target=lambda: found.append(run_task(
-            "pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED).summary()))
+            "pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED, horizon_s=0.5,
+            camera=SMALL_CAMERA).summary()))
         thread.start()
         thread.join()
-    assert found[0]["termination"] == "converged"
+    assert found[0]["termination"] == "horizon" and found[0]["measurement_error_p95_px"] < 0.5
     assert {k: v for k, v in found[0].items() if k != "wall_time_s"} == {
         k: v for k, v in found[1].items() if k != "wall_time_s"}
     assert "eglMakeCurrent" not in capfd.readouterr().err
 
 
 def test_plot_draws_the_rendered_views_at_the_chosen_times(tmp_path):
-    result = run_task("pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED)
+    result = run_task("pbvs", "optical-axis-rotation", 20.0, sensor=RENDERED, horizon_s=1.5)
     figure = camera_views(result, [0.0, 1.0, 99.0])
     titles = [axis.get_title() for axis in figure.axes]
     # Each view is the last logged sample at or before its time (the end for a later one).

@@ -23,7 +23,10 @@ def test_the_defaults_compare_the_analytic_and_the_rendered_camera_on_every_task
 def test_a_study_end_to_end_on_a_dask_worker(tmp_path):
     # A Dask worker runs tasks in threads of its own: the rendering works there too.
     study = load_study_file(data=["""
-rendered: {methods: [pbvs], starts: [{task: general-motion, amounts: [20]}]}
+rendered:
+  methods: [pbvs]
+  starts: [{task: general-motion, amounts: [20]}]
+  scenario: {camera: {image_size_px: [512, 512], principal_point_px: [256, 256], focal_px: 400}}
 dask: {workers: 1, batch_size: 1}
 """])
     paths = run_studies(study, tmp_path)
