@@ -2,10 +2,33 @@
 
 Implements the shortest-path visual servoing laws of Kyrki, Kragic and Christensen
 (IROS 2004) beside PBVS, on the benchmark tasks of Gans, Hutchinson and Corke (2003).
+
+The names below load on first use (PEP 562), so that ``import drake_vs.cli`` and
+``drake-vs --help`` start without pydrake.
 """
 
-from drake_vs.api import run_task
-from drake_vs.config import ConfigError, Scenario, load_scenario
-from drake_vs.simulate import RunResult, run
+import importlib
 
-__all__ = ["ConfigError", "RunResult", "Scenario", "load_scenario", "run", "run_task"]
+# Public name → the module that defines it.
+_EXPORTS = {
+    "ConfigError": "drake_vs.errors",
+    "RunResult": "drake_vs.simulate",
+    "Scenario": "drake_vs.config",
+    "load_scenario": "drake_vs.config",
+    "run": "drake_vs.simulate",
+    "run_task": "drake_vs.api",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> object:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'drake_vs' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_EXPORTS[name]), name)
+    globals()[name] = value  # once loaded, an ordinary attribute
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])

@@ -7,18 +7,28 @@ import json
 import math
 import os
 import sys
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
-from drake_vs.errors import raised_while_interrupted
-from drake_vs.files import check_output_path
+# Only light modules here: ``--help`` and ``--version`` answer without loading pydrake,
+# numba, scipy, Dask or matplotlib; each command imports what it needs.
+from drake_vs.errors import ConfigError, RenderError, raised_while_interrupted
 from drake_vs.methods import METHODS
-from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
-from drake_vs.presentation.render import RenderError, stale_method_diagrams, write_method_diagrams
-from drake_vs.presentation.reproduce import EXPERIMENTS, experiment, reproduce
-from drake_vs.simulate import RunResult, run
-from drake_vs.studies.benchmark import Study, load_study
+from drake_vs.presentation.experiments import EXPERIMENTS
 from drake_vs.tasks import TASKS
+
+if TYPE_CHECKING:
+    from drake_vs.config import Scenario
+    from drake_vs.simulate import RunResult
+    from drake_vs.studies.benchmark import Study
+
+
+def _version() -> str:
+    try:
+        return f"drake-vs {version('drake-vs')}"
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        return "drake-vs (not installed)"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -31,6 +41,7 @@ class _Parser(argparse.ArgumentParser):
 def parser() -> argparse.ArgumentParser:
     """The ``drake-vs`` argument parser (its help texts are docs/command-line.md)."""
     parser = _Parser(prog="drake-vs", description=__doc__)
+    parser.add_argument("--version", action="version", version=_version())
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run_parser = commands.add_parser("run", help="run one law on one task, print the metrics")
@@ -110,6 +121,8 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
+    from drake_vs.config import Scenario, load_scenario, scenario_with
+
     scenario = load_scenario(filename=args.config) if args.config else Scenario()
     for text in args.overrides:
         scenario = load_scenario(data=text, defaults=scenario)
@@ -138,6 +151,7 @@ def _times(text: str) -> list[float]:
 
 def _command_plot(args: argparse.Namespace) -> int:
     from drake_vs.presentation.plots import write_plots
+    from drake_vs.simulate import run
 
     methods = _methods(args)
     if len(methods) != 1:
@@ -153,7 +167,9 @@ def _command_plot(args: argparse.Namespace) -> int:
 
 
 def _command_replay(args: argparse.Namespace) -> int:
+    from drake_vs.files import check_output_path
     from drake_vs.presentation.replay import write_replay
+    from drake_vs.simulate import run
 
     methods = _methods(args)
     if not methods:
@@ -181,6 +197,8 @@ def _print_result(result: RunResult) -> None:
 
 
 def _command_run(args: argparse.Namespace) -> int:
+    from drake_vs.simulate import run
+
     result = run(scenario=_scenario(args))
     if args.json:
         print(json.dumps(result.summary(), allow_nan=False))
@@ -190,14 +208,19 @@ def _command_run(args: argparse.Namespace) -> int:
 
 
 def _command_diagrams(args: argparse.Namespace) -> int:
+    from drake_vs.presentation.render import stale_method_diagrams, write_method_diagrams
+
     if args.check:
         stale = stale_method_diagrams(args.out)
         for method in stale:
             print(f"{args.out / (method + '.svg')} is missing or out of date "
                   "(run: drake-vs diagrams)")
         return 1 if stale else 0
-    for path in write_method_diagrams(args.out):
+    written = write_method_diagrams(args.out)
+    for path in written:
         print(path)
+    if not written:
+        print(f"{args.out}: every diagram is current")
     return 0
 
 
@@ -209,6 +232,11 @@ def _command_laws(args: argparse.Namespace) -> int:
 
 
 def _command_showcase(args: argparse.Namespace) -> int:
+    from drake_vs.config import scenario_with
+    from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
+    from drake_vs.presentation.render import write_method_diagrams
+    from drake_vs.simulate import run
+
     columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
                "max_camera_rotation_deg", "max_path_deviation_m", "termination")
     print(f"{'task':26s} {'amount':>7s} {'method':14s} " + " ".join(f"{c:>24s}" for c in columns))
@@ -224,6 +252,8 @@ def _command_showcase(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> Study:
+    from drake_vs.studies.benchmark import load_study
+
     study = load_study(filename=args.config, data=args.overrides)
     if args.workers is not None:
         study.workers = args.workers
@@ -232,6 +262,8 @@ def _study(args: argparse.Namespace) -> Study:
 
 
 def _command_reproduce(args: argparse.Namespace) -> int:
+    from drake_vs.presentation.reproduce import reproduce
+
     outputs = reproduce(_study(args), args.out)
     print(f"table:  {outputs.table} ({len(outputs.results.rows)} runs, "
           f"{outputs.results.ran} simulated now)")
@@ -245,6 +277,8 @@ def _command_experiment(args: argparse.Namespace) -> int:
     if args.name not in EXPERIMENTS:
         raise ConfigError(f"unknown experiment {args.name!r}; choose one of: "
                           + ", ".join(EXPERIMENTS))
+    from drake_vs.presentation.reproduce import experiment
+
     for path in experiment(_study(args), args.name, args.out):
         print(f"figure: {path}")
     return 0

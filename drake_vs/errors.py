@@ -1,8 +1,12 @@
-"""The one error a bad configuration raises, shared by every layer."""
+"""The errors that end a command with one line, shared by every layer."""
 
 
 class ConfigError(ValueError):
     """A configuration that cannot be run; the message names the offending field."""
+
+
+class RenderError(RuntimeError):
+    """Graphviz is missing or failed."""
 
 
 def raised_while_interrupted(error: BaseException) -> bool:

@@ -10,6 +10,8 @@ of ``X_CO``, ``homography``, ``image_points`` and ``depths``. An estimator's inp
 ``image_points``; its output is ``X_CO`` or ``homography``.
 """
 
+from __future__ import annotations
+
 import importlib
 import importlib.metadata
 import inspect
@@ -17,8 +19,10 @@ import re
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from pydrake.systems.framework import LeafSystem, PortDataType
+if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
+    from pydrake.systems.framework import LeafSystem
 
 from drake_vs.errors import ConfigError
 
@@ -96,6 +100,8 @@ def source_files(name: str, group: str) -> list[str]:
 
 def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSystem:
     """``factory`` called with those of ``arguments`` that it accepts."""
+    from pydrake.systems.framework import LeafSystem
+
     if not callable(factory):
         raise ConfigError(f"{what} {name!r}: {type(factory).__name__} is not a LeafSystem "
                           "class or a factory of one")
@@ -134,6 +140,8 @@ def make_law(name: str, **arguments) -> LeafSystem:
             factory of one, a missing or wrong ``V_C`` output, or an input the builder
             cannot feed.
     """
+    from pydrake.systems.framework import PortDataType
+
     system = _call(load(name, LAW_GROUP), name, "law", arguments)
     outputs = _ports(system, inputs=False)
     V_C = outputs.get("V_C")

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import dataclasses as dc
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+
+if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
+    from pydrake.math import RigidTransform
 
 
 @dc.dataclass(frozen=True)
@@ -84,6 +87,8 @@ def initial_pose(task: str, amount: float, *, X_WD: RigidTransform, X_WO: RigidT
         X_WO: the target's pose in W (rotations "about the target's y axis" turn about the
             target frame's y axis through its origin).
     """
+    from pydrake.math import RigidTransform, RotationMatrix
+
     check_task(task, amount)
     angle = math.radians(amount)
     if task == "optical-axis-rotation":

@@ -13,7 +13,7 @@ import re
 import shutil
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from pydrake.systems.framework import Diagram
@@ -22,14 +22,11 @@ from drake_vs.arm.config import ArmConfig
 from drake_vs.camera_realism import Sensor
 from drake_vs.config import Scenario
 from drake_vs.diagram import make_diagram
+from drake_vs.errors import RenderError
 from drake_vs.files import write_text_atomically
 from drake_vs.methods import METHODS
 
 SIGNATURE_PREFIX = "<!-- drake_vs diagram structure sha256: "
-
-
-class RenderError(RuntimeError):
-    """Graphviz is missing or failed."""
 
 
 def _system_label(system) -> str:
@@ -193,29 +190,34 @@ def render_overview_svg() -> str:
     return f"{head}\n{SIGNATURE_PREFIX}{overview_signature()} -->\n{tail}"
 
 
+def _signed_files(folder: Path) -> Iterator[tuple[str, Path, str, Callable[[], str]]]:
+    """(stem, path, current signature, a function rendering its SVG) for every diagram
+    variant, then the README's overview figure."""
+    for stem, build in _all_diagrams().items():
+        diagram = build()
+        yield stem, folder / f"{stem}.svg", structure_signature(diagram), functools.partial(
+            render_svg, diagram)
+    yield (OVERVIEW_STEM, folder / f"{OVERVIEW_STEM}.svg", overview_signature(),
+           render_overview_svg)
+
+
+def _is_current(path: Path, signature: str) -> bool:
+    return path.exists() and svg_signature(path.read_text(encoding="utf-8")) == signature
+
+
 def write_method_diagrams(folder: Path) -> list[Path]:
     """Render every diagram variant to ``folder/<stem>.svg``, and the README's overview
-    figure; returns the paths."""
-    paths = []
-    for stem, build in _all_diagrams().items():
-        path = folder / f"{stem}.svg"
-        write_text_atomically(path, render_svg(build()))
-        paths.append(path)
-    path = folder / f"{OVERVIEW_STEM}.svg"
-    write_text_atomically(path, render_overview_svg())
-    return [*paths, path]
+    figure, leaving each SVG whose signature is current unwritten (its bytes may differ by
+    the Graphviz or matplotlib version, never by what it shows); returns the paths written."""
+    written = []
+    for _, path, signature, render in _signed_files(folder):
+        if not _is_current(path, signature):
+            write_text_atomically(path, render())
+            written.append(path)
+    return written
 
 
 def stale_method_diagrams(folder: Path) -> list[str]:
     """The diagram stems whose SVG in ``folder`` is missing or no longer matches the code."""
-    stale = []
-    for stem, build in _all_diagrams().items():
-        path = folder / f"{stem}.svg"
-        current = structure_signature(build())
-        if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != current:
-            stale.append(stem)
-    path = folder / f"{OVERVIEW_STEM}.svg"
-    if not path.exists() or svg_signature(path.read_text(encoding="utf-8")) != (
-            overview_signature()):
-        stale.append(OVERVIEW_STEM)
-    return stale
+    return [stem for stem, path, signature, _ in _signed_files(folder)
+            if not _is_current(path, signature)]

@@ -12,6 +12,7 @@ from pathlib import Path
 from drake_vs.config import ConfigError
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.arm_report import arm_figure, arm_section
+from drake_vs.presentation.experiments import EXPERIMENTS
 from drake_vs.presentation.figures import FIGURES, task_figure, trajectory_figure
 from drake_vs.presentation.findings import findings
 from drake_vs.presentation.report import report_markdown
@@ -95,18 +96,6 @@ def figure_study(study: Study, task: str) -> Study:
     """The study restricted to one task (what an experiments/ script runs)."""
     sweeps = [s for s in study.tasks if s.task == task] or [TaskSweep(task=task)]
     return dc.replace(study, tasks=sweeps)
-
-
-# The experiments/ scripts, one per figure: script name → task (None for Fig. 7 alone).
-EXPERIMENTS = {
-    "fig2_optical_axis_rotation": "optical-axis-rotation",
-    "fig3_optical_axis_translation": "optical-axis-translation",
-    "fig4_y_axis_rotation": "y-axis-rotation",
-    "fig5_feature_plane_rotation": "feature-plane-rotation",
-    "fig6_general_motion": "general-motion",
-    "fig7_general_motion_trajectories": None,
-    "arm_joint_limits": "arm",  # the arm study alone
-}
 
 
 def experiment(study: Study, name: str, results_dir: Path) -> list[Path]:

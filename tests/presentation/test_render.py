@@ -57,13 +57,27 @@ def test_svg_is_valid_stable_and_signed(tmp_path):
     assert svg_signature(first) == structure_signature(diagram)
 
 
-def test_stale_detection(tmp_path):
-    write_method_diagrams(tmp_path)
+def test_stale_detection_and_current_files_left_unwritten(tmp_path):
+    written = write_method_diagrams(tmp_path)
+    assert sorted(written) == sorted(tmp_path.glob("*.svg"))
     assert stale_method_diagrams(tmp_path) == []
+    # A current SVG is left as it is, whatever its bytes (another Graphviz or matplotlib
+    # draws the same diagram with other glyph ids): a user's checkout stays clean.
+    overview = tmp_path / f"{OVERVIEW_STEM}.svg"
+    redrawn = overview.read_text() + "<!-- drawn by another matplotlib -->\n"
+    overview.write_text(redrawn)
+    assert write_method_diagrams(tmp_path) == []
+    assert overview.read_text() == redrawn
     path = tmp_path / "pbvs.svg"
     path.write_text(path.read_text().replace(svg_signature(path.read_text()), "0" * 64))
     (tmp_path / "shortest-path.svg").unlink()
     assert stale_method_diagrams(tmp_path) == ["pbvs", "shortest-path"]
+    # Only those two are written again.
+    rewritten = write_method_diagrams(tmp_path)
+    assert rewritten == [tmp_path / "pbvs.svg", tmp_path / "shortest-path.svg"]
+    assert stale_method_diagrams(tmp_path) == []
+    assert overview.read_text() == redrawn
+    (tmp_path / "shortest-path.svg").unlink()
     assert sorted(p.stem for p in tmp_path.glob("*.svg")) == sorted(
         (set(diagram_variants()) | set(ARM_DIAGRAMS) | set(RENDERED_DIAGRAMS)
          | {OVERVIEW_STEM}) - {"shortest-path"})
