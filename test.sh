@@ -26,7 +26,7 @@ run_tests() {  # $1: interpreter, $2: virtual environment folder
   "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e ".[test,docs]"
   "$2/bin/python" -m pip install --quiet --disable-pip-version-check -e examples/drake_vs_example
   "$2/bin/python" -m pip show drake | grep -i '^version' | sed 's/^/drake /'
-  "$2/bin/ruff" check drake_vs tests experiments benchmarks examples
+  "$2/bin/ruff" check drake_vs tests experiments benchmarks examples .ci
   "$2/bin/python" -m pytest -q
 }
 

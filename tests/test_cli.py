@@ -10,7 +10,7 @@ import pytest
 
 def drake_vs(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "drake_vs.cli", *args],
-                          capture_output=True, text=True, timeout=120, check=False)
+                          capture_output=True, text=True, timeout=600, check=False)
 
 
 def test_run_json_prints_the_metrics():

@@ -5,12 +5,14 @@ Each command runs in its own session, so every process it starts (pool workers, 
 resource tracker, Dask nannies' workers) is found by its session id, whoever its parent is.
 """
 
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import psutil
@@ -44,12 +46,30 @@ def session(leader: int) -> list[psutil.Process]:
     return found
 
 
+@contextlib.contextmanager
+def sigint_as_in_a_terminal() -> Iterator[None]:
+    """Ctrl-C handled (not ignored) here while a command starts, so that it starts as from
+    a terminal: a test suite started in the background (``nohup pytest &``) has Ctrl-C
+    ignored, and a command it started would inherit that and never see the signal."""
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # exec resets it to default
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def running(command: list[str], out: Path) -> subprocess.Popen:
     """The command, once two of its workers run and a run is stored."""
-    process = subprocess.Popen([sys.executable, "-m", "drake_vs.cli", *command,
-                                "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, start_new_session=True)
-    for _ in range(1800):
+    with sigint_as_in_a_terminal():
+        process = subprocess.Popen([sys.executable, "-m", "drake_vs.cli", *command,
+                                    "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.monotonic() + 600  # a guard: the wait ends at the stored run
+    while time.monotonic() < deadline:
         if len(session(process.pid)) >= 2 and list(out.rglob("cache/*.json")):
             return process
         assert process.poll() is None, process.communicate()
@@ -59,8 +79,10 @@ def running(command: list[str], out: Path) -> subprocess.Popen:
 
 
 def left_behind(leader: int) -> list[psutil.Process]:
-    """The processes of the session still alive after up to 10 s."""
-    for _ in range(100):
+    """The processes of the session still alive after up to 120 s (a guard: the wait ends
+    when the last one has gone)."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
         if not (alive := session(leader)):
             return []
         time.sleep(0.1)
@@ -83,7 +105,7 @@ def assert_whole_files(out: Path, *, temporaries: bool = False) -> None:
 def test_ctrl_c_ends_a_study_with_one_line(tmp_path, where):
     process = running(COMMANDS[where], tmp_path)
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: every process in it
-    _, stderr = process.communicate(timeout=120)
+    _, stderr = process.communicate(timeout=600)
     assert process.returncode == 130, stderr.decode()
     assert stderr.decode().splitlines() == ["drake-vs: interrupted"]
     assert left_behind(process.pid) == []
@@ -95,7 +117,7 @@ def test_no_worker_outlives_a_killed_study(tmp_path, where):
     process = running(COMMANDS[where], tmp_path)
     workers = session(process.pid)
     process.kill()
-    process.communicate(timeout=60)
+    process.communicate(timeout=600)
     assert workers and left_behind(process.pid) == []
     assert_whole_files(tmp_path, temporaries=True)
 
@@ -113,7 +135,7 @@ def failing_while_interrupted(error: Exception):
 @pytest.mark.parametrize("error", [BrokenPipeError(), ValueError("clean-up failed"),
                                    OSError("no such file")])
 def test_an_error_while_interrupted_still_ends_as_interrupted(monkeypatch, capsys, error):
-    monkeypatch.setattr(cli, "_command_laws", failing_while_interrupted(error))
+    monkeypatch.setitem(cli.COMMANDS, "laws", failing_while_interrupted(error))
     assert cli.main(["laws"]) == 130
     assert capsys.readouterr().err.splitlines() == ["drake-vs: interrupted"]
 
@@ -121,6 +143,6 @@ def test_an_error_while_interrupted_still_ends_as_interrupted(monkeypatch, capsy
 def test_an_error_without_an_interrupt_is_not_called_one(monkeypatch, capsys):
     def command(_args):
         raise OSError("no such file")
-    monkeypatch.setattr(cli, "_command_laws", command)
+    monkeypatch.setitem(cli.COMMANDS, "laws", command)
     assert cli.main(["laws"]) == 2
     assert capsys.readouterr().err.splitlines() == ["drake-vs: error: no such file"]

@@ -4,7 +4,7 @@ Every study, on the process pool or on Dask, keeps its runs here the same way. A
 hashes its ``RunSpec`` (set-up text and per-run fields), the bytes of every file the run
 reads (``RunSpec.files_read``: an arm model) and ``code_fingerprint()``, a hash of every file
 of the package that shapes a run, so a run is reused only by the same code and data;
-``presentation/``, ``cli.py`` and ``api.py`` are left out, and restyling a figure keeps every
+``presentation/``, ``cli/`` and ``api.py`` are left out, and restyling a figure keeps every
 cached run. A run is ``<key>.json`` (its record) and, when its trajectories are kept,
 ``<key>.npz``; both are written atomically (drake_vs.files), the trajectories first, so a
 record means a complete run and a killed study resumes where it stopped.
@@ -30,7 +30,7 @@ from drake_vs.files import remove_dead_temporaries, write_bytes_atomically
 from drake_vs.studies.specs import RunSpec
 
 # What only presents results or takes commands: editing it does not invalidate cached runs.
-NOT_SIMULATING = frozenset({"presentation", "cli.py", "api.py"})
+NOT_SIMULATING = frozenset({"presentation", "cli", "api.py"})
 PACKAGE_ROOT = Path(__file__).resolve().parents[1]
 # The record's format; a record without it (or with another) is redone.
 RECORD_FORMAT = "drake_vs.run-record/2"

@@ -55,5 +55,6 @@ def api_modules() -> set[str]:
 
 def test_every_module_is_in_the_api_reference():
     modules = {"drake_vs"} | {m.name for m in pkgutil.walk_packages(drake_vs.__path__,
-                                                                     "drake_vs.")}
+                                                                     "drake_vs.")
+                              if not m.name.endswith(".__main__")}  # runs the command
     assert api_modules() == modules

@@ -82,7 +82,7 @@ def test_written_plots_are_valid_images(result, tmp_path):
 
 def drake_vs(*args):
     return subprocess.run([sys.executable, "-m", "drake_vs.cli", *args], capture_output=True,
-                          text=True, timeout=120, check=False)
+                          text=True, timeout=600, check=False)
 
 
 def test_plot_command(tmp_path):

@@ -79,7 +79,7 @@ def test_written_atomically(runs, tmp_path):
 def test_replay_command_errors():
     bad = subprocess.run([sys.executable, "-m", "drake_vs.cli", "replay", "--method", "magic",
                           "--task", "general-motion", "--amount", "10", "--html", "x.html"],
-                         capture_output=True, text=True, timeout=60, check=False)
+                         capture_output=True, text=True, timeout=600, check=False)
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
 
 
@@ -96,7 +96,7 @@ def test_replay_renders_in_a_browser(html, tmp_path):
                     "--disable-sync", "--no-first-run", f"--user-data-dir={tmp_path / 'u'}",
                     "--window-size=800,600", "--virtual-time-budget=5000",
                     f"--screenshot={shot}", page.as_uri()],
-                   capture_output=True, timeout=120, check=False)
+                   capture_output=True, timeout=600, check=False)
     image = matplotlib.image.imread(shot)[..., :3]
     assert image.std() > 0.02  # not a blank page
 

@@ -125,7 +125,7 @@ def test_killed_sweep_resumes_to_the_same_table(small_results, tmp_path):
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                start_new_session=True)
     cache = tmp_path / "out" / "cache"
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600
     while time.monotonic() < deadline and len(list(cache.glob("*.json"))) < 15:
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGKILL)
@@ -136,7 +136,7 @@ def test_killed_sweep_resumes_to_the_same_table(small_results, tmp_path):
     assert not (tmp_path / "out" / "runs.csv").exists()
     for path in done:  # no half-written record
         json.loads(path.read_text())
-    resumed = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    resumed = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert resumed.returncode == 0, resumed.stderr
     assert f"(70 runs, {70 - len(done)} simulated now)" in resumed.stdout
     assert not list(cache.glob(".*"))

@@ -36,7 +36,7 @@ def test_a_copy_of_the_package_has_its_fingerprint(package):
 @pytest.mark.parametrize("edit", [
     lambda root: append(root / "presentation" / "style.py", "\n# a restyled figure\n"),
     lambda root: (root / "presentation" / "new_figure.py").write_text("X = 1\n"),
-    lambda root: append(root / "cli.py", "\n# a new command\n"),
+    lambda root: append(root / "cli" / "commands.py", "\n# a new command\n"),
     lambda root: append(root / "api.py", "\n# a new entry point\n"),
     lambda root: (root / "control" / "__pycache__").mkdir(),
     lambda root: (root / "control" / "pbvs.cpython-311.pyc").write_bytes(b"\x00"),

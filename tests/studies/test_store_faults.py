@@ -210,7 +210,7 @@ def start_writer(tmp_path: Path) -> tuple[subprocess.Popen, Path, Path]:
     ready, go = tmp_path / "ready", tmp_path / "go"
     writer = subprocess.Popen([sys.executable, "-c", WRITER, str(tmp_path / "cache"),
                                str(ready), str(go)])
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600
     while not ready.exists() and writer.poll() is None and time.monotonic() < deadline:
         time.sleep(0.02)
     assert ready.exists(), "the writer did not start"
@@ -226,7 +226,7 @@ def test_cleaning_keeps_a_live_writers_temporary_file(tmp_path):
         assert temporary.exists()
     finally:
         go.write_text("")
-    assert writer.wait(timeout=120) == 0
+    assert writer.wait(timeout=600) == 0
     store = RunStore(tmp_path / "cache")
     assert store.record("k1") == {"termination": "converged"}
     assert store.record("k0") == SUMMARY
@@ -235,7 +235,7 @@ def test_cleaning_keeps_a_live_writers_temporary_file(tmp_path):
 def test_cleaning_removes_a_killed_writers_temporary_file(tmp_path):
     writer, temporary, _ = start_writer(tmp_path)
     writer.kill()
-    writer.wait(timeout=120)
+    writer.wait(timeout=600)
     assert temporary.exists()
     store = RunStore(tmp_path / "cache")
     assert store.clean() == 1

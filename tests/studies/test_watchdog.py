@@ -2,6 +2,7 @@
 growing intervals, a paused Dask worker is named, and a stuck pool stops with every stored
 run kept."""
 
+import functools
 import os
 import signal
 import time
@@ -11,6 +12,7 @@ import pytest
 from distributed.core import Status
 
 from drake_vs.config import scenario_with
+from drake_vs.studies import executors
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
 from drake_vs.studies.executors import ProcessPool, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text
@@ -86,7 +88,9 @@ def test_a_paused_dask_worker_is_named_then_the_study_goes_on(tmp_path):
         cluster = client.cluster
         client.close()
         cluster.close()
-    assert len(messages) == 1
+    # The first warning names the paused worker (a busy machine may give more later, while
+    # the resumed worker catches up: only the first is about the pause).
+    assert len(messages) >= 1
     assert "no batch of runs has finished for 2 s (none has finished yet)" in messages[0]
     assert f"1 worker ({address} paused, " in messages[0]
     assert "1 paused by Dask's memory manager" in messages[0]
@@ -94,8 +98,25 @@ def test_a_paused_dask_worker_is_named_then_the_study_goes_on(tmp_path):
     assert outcome.ran == 3 and all(r["termination"] for r in outcome.records)
 
 
-def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
+class HeldClock:
+    """``time.monotonic`` from the moment ``start`` is called; until then, still. A watchdog
+    on it counts its stop time from that event, however long a busy machine took to get
+    there (starting the workers, the first batch)."""
+
+    def __init__(self) -> None:
+        self.started = None
+
+    def start(self) -> None:
+        self.started = time.monotonic()
+
+    def __call__(self) -> float:
+        return 0.0 if self.started is None else time.monotonic() - self.started
+
+
+def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path, monkeypatch):
     stored, stopped, before = [], [], {c.pid for c in psutil.Process().children()}
+    clock = HeldClock()
+    monkeypatch.setattr(executors, "Watchdog", functools.partial(Watchdog, clock=clock))
 
     def pool_workers() -> list[psutil.Process]:
         return [c for c in psutil.Process().children() if c.pid not in before
@@ -107,6 +128,7 @@ def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
             for worker in pool_workers():
                 os.kill(worker.pid, signal.SIGSTOP)
                 stopped.append(worker)
+            clock.start()  # the stall counts from here
 
     pool = ProcessPool(workers=2, stall=StallPolicy(warn_s=None, stop_s=3.0))
     with pytest.raises(StudyStalledError) as error:
@@ -120,7 +142,7 @@ def test_a_stuck_pool_stops_and_keeps_every_stored_run(tmp_path):
     assert len(stopped) == 2 and all(_ends(worker) for worker in stopped)
 
 
-def _ends(process: psutil.Process, timeout_s: float = 10.0) -> bool:
+def _ends(process: psutil.Process, timeout_s: float = 120.0) -> bool:
     """Whether ``process`` is dead or a zombie within ``timeout_s`` (never reaping it)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:

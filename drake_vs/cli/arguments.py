@@ -1,0 +1,124 @@
+"""The ``drake-vs`` argument parser: its commands, options and help texts
+(docs/command-line.md). Only light modules are imported here, so that ``--help`` and
+``--version`` answer without loading pydrake, numba, scipy, Dask or matplotlib."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from drake_vs.methods import METHODS
+from drake_vs.presentation.experiments import EXPERIMENTS
+from drake_vs.tasks import TASKS
+
+DESCRIPTION = ("The ``drake-vs`` command line: a thin front end over the library "
+               "(docs/command-line.md).")
+
+
+def _version() -> str:
+    try:
+        return f"drake-vs {version('drake-vs')}"
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        return "drake-vs (not installed)"
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``drake-vs: error: …`` and exit status 2."""
+
+    def error(self, message: str) -> None:
+        self.exit(2, f"drake-vs: error: {message}\n")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The ``drake-vs`` argument parser (its help texts are docs/command-line.md)."""
+    parser = _Parser(prog="drake-vs", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=_version())
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run_parser = commands.add_parser("run", help="run one law on one task, print the metrics")
+    run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}, "
+                            "an installed law (drake-vs laws), or package.module:Name")
+    run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
+    run_parser.add_argument("--amount", required=True, type=float,
+                            help="the task's amount, degrees or metres (docs/tasks.md)")
+    run_parser.add_argument("--estimator", default=None,
+                            help="pose estimator: auto (the law's default: drake-vs laws), "
+                            "true, fiore, homography, none, an installed estimator, or "
+                            "package.module:Name")
+    run_parser.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
+    run_parser.add_argument("--set", dest="overrides", action="append", default=[],
+                            metavar="YAML", help="YAML text of Scenario fields, e.g. "
+                            "'{gain: 2.0}'; applied after --config, in order")
+    run_parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+    diagrams = commands.add_parser("diagrams", help="render each method's diagram to SVG")
+    diagrams.add_argument("--out", type=Path, default=Path("diagrams"),
+                          help="folder for <method>.svg (default: ./diagrams)")
+    diagrams.add_argument("--check", action="store_true",
+                          help="write nothing; exit 1 if any SVG is missing or out of date")
+
+    reproduce = commands.add_parser(
+        "reproduce", help="every law on every task: the table, the paper's figures, REPORT.md")
+    experiment = commands.add_parser("experiment", help="one of the paper's figures")
+    experiment.add_argument("name", help="one of: " + ", ".join(EXPERIMENTS))
+    for sub in (reproduce, experiment):
+        sub.add_argument("--config", type=Path, help="a YAML file of Study fields")
+        sub.add_argument("--set", dest="overrides", action="append", default=[],
+                         metavar="YAML", help="YAML text of Study fields, after --config")
+        sub.add_argument("--out", type=Path, default=Path("results"),
+                         help="results folder (default: ./results)")
+        sub.add_argument("--workers", type=int, default=None,
+                         help="worker processes (default: the study's, 0 = one per core)")
+
+    plot = commands.add_parser("plot", help="the plots of one run, as PNG and SVG")
+    replay = commands.add_parser("replay", help="a 3-D replay of runs as one HTML file")
+    for sub, method_help in ((plot, "the law"), (replay, "the law(s): repeat, or a comma "
+                                                        "list, to show several side by side")):
+        sub.add_argument("--method", required=True, action="append", help=method_help)
+        sub.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
+        sub.add_argument("--amount", required=True, type=float, help="the task's amount")
+        sub.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
+        sub.add_argument("--set", dest="overrides", action="append", default=[],
+                         metavar="YAML", help="YAML text of Scenario fields")
+    plot.add_argument("--view-times", type=_times, default=None, metavar="T1,T2,...",
+                      help="for a rendered camera: the times (s) of its views, comma "
+                      "separated (default: four, from the start to the end)")
+    plot.add_argument("--out", type=Path, default=Path("plots"),
+                      help="folder for the figures (default: ./plots)")
+    replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")
+
+    study = commands.add_parser(
+        "study", help="convergence-domain, robustness and rendered-camera studies on Dask")
+    study.add_argument("--config", type=Path, help="a YAML file of StudyFile fields "
+                       "(domain:, robustness:, rendered:, dask:)")
+    study.add_argument("--set", dest="overrides", action="append", default=[],
+                       metavar="YAML", help="YAML text of StudyFile fields, after --config")
+    study.add_argument("--scheduler", default=None,
+                       help="a Dask scheduler address; default: a LocalCluster here")
+    study.add_argument("--workers", type=int, default=None,
+                       help="LocalCluster worker processes (0 = one per core)")
+    study.add_argument("--out", type=Path, default=Path("results"),
+                       help="results folder (default: ./results)")
+
+    commands.add_parser("laws", help="every law, built-in and installed, with its inputs "
+                        "and estimators; and every estimator")
+
+    showcase = commands.add_parser(
+        "showcase", help="both laws on every task, as a table, and the diagrams"
+    )
+    showcase.add_argument("--out", type=Path, default=Path("diagrams"),
+                          help="folder for the diagram SVGs (default: ./diagrams)")
+    return parser
+
+
+def _times(text: str) -> list[float]:
+    """Comma-separated finite times, s, for ``--view-times``."""
+    try:
+        times = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma list of times: {text!r}") from None
+    if not all(math.isfinite(time) and time >= 0 for time in times):
+        raise argparse.ArgumentTypeError(f"times must be finite and >= 0: {text!r}")
+    return times

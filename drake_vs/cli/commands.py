@@ -1,0 +1,193 @@
+"""What each ``drake-vs`` command does (docs/command-line.md); each imports the library's
+modules it needs when it runs."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import TYPE_CHECKING
+
+from drake_vs.errors import ConfigError
+from drake_vs.methods import METHODS
+from drake_vs.presentation.experiments import EXPERIMENTS
+
+if TYPE_CHECKING:
+    from drake_vs.config import Scenario
+    from drake_vs.simulate import RunResult
+    from drake_vs.studies.benchmark import Study
+
+
+def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
+    from drake_vs.config import Scenario, load_scenario, scenario_with
+
+    scenario = load_scenario(filename=args.config) if args.config else Scenario()
+    for text in args.overrides:
+        scenario = load_scenario(data=text, defaults=scenario)
+    estimator = getattr(args, "estimator", None)
+    chosen = {"estimator": estimator} if estimator is not None else {}
+    scenario = scenario_with(scenario, method=method or args.method, task=args.task,
+                             amount=args.amount, **chosen)
+    scenario.validate()
+    return scenario
+
+
+def _methods(args: argparse.Namespace) -> list[str]:
+    return [name for entry in args.method for name in entry.split(",") if name]
+
+
+def plot_command(args: argparse.Namespace) -> int:
+    """``drake-vs plot``: one run's plots, as PNG and SVG."""
+    from drake_vs.presentation.plots import write_plots
+    from drake_vs.simulate import run
+
+    methods = _methods(args)
+    if len(methods) != 1:
+        raise ConfigError("plot takes one --method")
+    scenario = _scenario(args, methods[0])
+    if args.out.exists() and not args.out.is_dir():
+        raise ConfigError(f"--out {args.out} is not a folder")
+    args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
+    result = run(scenario=scenario)
+    for path in write_plots(result, args.out, view_times=args.view_times):
+        print(path)
+    return 0
+
+
+def replay_command(args: argparse.Namespace) -> int:
+    """``drake-vs replay``: a 3-D replay of runs as one HTML file."""
+    from drake_vs.files import check_output_path
+    from drake_vs.presentation.replay import write_replay
+    from drake_vs.simulate import run
+
+    methods = _methods(args)
+    if not methods:
+        raise ConfigError("replay needs at least one law (--method)")
+    scenarios = [_scenario(args, method) for method in methods]
+    check_output_path(args.html)  # fail before simulating
+    path = write_replay(args.html, [run(scenario=s) for s in scenarios])
+    print(path)
+    return 0
+
+
+def _format_value(value) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def _print_result(result: RunResult) -> None:
+    summary = result.summary()
+    width = max(len(key) for key in summary)
+    for key, value in summary.items():
+        print(f"{key:{width}s} {_format_value(value)}")
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """``drake-vs run``: one law on one task; prints the metrics."""
+    from drake_vs.simulate import run
+
+    result = run(scenario=_scenario(args))
+    if args.json:
+        print(json.dumps(result.summary(), allow_nan=False))
+    else:
+        _print_result(result)
+    return 0
+
+
+def diagrams_command(args: argparse.Namespace) -> int:
+    """``drake-vs diagrams``: each loop's diagram as SVG (``--check``: exit 1 if stale)."""
+    from drake_vs.presentation.render import stale_method_diagrams, write_method_diagrams
+
+    if args.check:
+        stale = stale_method_diagrams(args.out)
+        for method in stale:
+            print(f"{args.out / (method + '.svg')} is missing or out of date "
+                  "(run: drake-vs diagrams)")
+        return 1 if stale else 0
+    written = write_method_diagrams(args.out)
+    for path in written:
+        print(path)
+    if not written:
+        print(f"{args.out}: every diagram is current")
+    return 0
+
+
+def laws_command(args: argparse.Namespace) -> int:
+    """``drake-vs laws``: every law and estimator, built-in and installed."""
+    from drake_vs.presentation.law_list import laws_text
+
+    print(laws_text())
+    return 0
+
+
+def showcase_command(args: argparse.Namespace) -> int:
+    """``drake-vs showcase``: every law on every task at one amount, and the diagrams."""
+    from drake_vs.config import scenario_with
+    from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
+    from drake_vs.presentation.render import write_method_diagrams
+    from drake_vs.simulate import run
+
+    columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
+               "max_camera_rotation_deg", "max_path_deviation_m", "termination")
+    print(f"{'task':26s} {'amount':>7s} {'method':14s} " + " ".join(f"{c:>24s}" for c in columns))
+    for task, amount in SHOWCASE_AMOUNTS.items():
+        for method in METHODS:
+            result = run(scenario=scenario_with(method=method, task=task, amount=amount))
+            summary = result.summary()
+            cells = " ".join(f"{_format_value(summary[c]):>24s}" for c in columns)
+            print(f"{task:26s} {amount:7g} {method:14s} {cells}")
+    for path in write_method_diagrams(args.out):
+        print(f"diagram: {path}")
+    return 0
+
+
+def _study(args: argparse.Namespace) -> Study:
+    from drake_vs.studies.benchmark import load_study
+
+    study = load_study(filename=args.config, data=args.overrides)
+    if args.workers is not None:
+        study.workers = args.workers
+    study.validate()
+    return study
+
+
+def reproduce_command(args: argparse.Namespace) -> int:
+    """``drake-vs reproduce``: the benchmark's table, the paper's figures, REPORT.md."""
+    from drake_vs.presentation.reproduce import reproduce
+
+    outputs = reproduce(_study(args), args.out)
+    print(f"table:  {outputs.table} ({len(outputs.results.rows)} runs, "
+          f"{outputs.results.ran} simulated now)")
+    print(f"report: {outputs.report}")
+    for path in outputs.figures:
+        print(f"figure: {path}")
+    return 0
+
+
+def experiment_command(args: argparse.Namespace) -> int:
+    """``drake-vs experiment``: one of the paper's figures."""
+    if args.name not in EXPERIMENTS:
+        raise ConfigError(f"unknown experiment {args.name!r}; choose one of: "
+                          + ", ".join(EXPERIMENTS))
+    from drake_vs.presentation.reproduce import experiment
+
+    for path in experiment(_study(args), args.name, args.out):
+        print(f"figure: {path}")
+    return 0
+
+
+def study_command(args: argparse.Namespace) -> int:
+    """``drake-vs study``: convergence-domain, robustness and rendered studies on Dask."""
+    from drake_vs.presentation.study_reports import run_studies
+    from drake_vs.studies.study_file import load_study_file
+
+    study = load_study_file(filename=args.config, data=args.overrides)
+    if args.scheduler is not None:
+        study.dask.scheduler = args.scheduler
+    if args.workers is not None:
+        study.dask.workers = args.workers
+    for path in run_studies(study, args.out):
+        print(path)
+    return 0
