@@ -43,9 +43,11 @@ def imported_modules(folders=RUNTIME_SOURCES) -> dict[str, list[str]]:
     return found
 
 
-def declared_requirements() -> list[str]:
+def declared_requirements(extra: str | None = None) -> list[str]:
+    """``[project].dependencies``, and with ``extra`` that extra's too."""
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
-    return list(project["dependencies"])
+    extras = project["optional-dependencies"][extra] if extra else []
+    return [*project["dependencies"], *extras]
 
 
 def provided_distributions(requirements: list[str]) -> set[str]:
@@ -63,12 +65,13 @@ def provided_distributions(requirements: list[str]) -> set[str]:
     return provided
 
 
-def missing_dependencies(requirements: list[str]) -> list[str]:
-    """One line for each imported module that ``requirements`` do not install."""
+def missing_dependencies(requirements: list[str], folders=RUNTIME_SOURCES) -> list[str]:
+    """One line for each module imported in ``folders`` that ``requirements`` do not
+    install."""
     provided = provided_distributions(requirements)
     owners = metadata.packages_distributions()
     missing = []
-    for module, files in sorted(imported_modules().items()):
+    for module, files in sorted(imported_modules(folders).items()):
         distributions = {canonical(name) for name in owners.get(module, [])}
         if not distributions & provided:
             who = ", ".join(sorted(distributions)) or "no installed distribution"
@@ -78,6 +81,11 @@ def missing_dependencies(requirements: list[str]) -> list[str]:
 
 def test_every_imported_module_is_a_runtime_dependency():
     assert missing_dependencies(declared_requirements()) == []
+
+
+def test_the_documentation_builds_with_the_docs_extra():
+    """``pip install -e ".[docs]"`` and the Sphinx build: docs/conf.py and docs/_ext."""
+    assert missing_dependencies(declared_requirements("docs"), folders=("docs",)) == []
 
 
 def test_the_scan_finds_imports_inside_functions():
