@@ -30,6 +30,7 @@ COMMANDS = {
 
 def seconds(command: list[str], cache: str) -> float:
     environment = {**os.environ, "PYTHONPYCACHEPREFIX": cache}
+    environment.pop("PYTHONDONTWRITEBYTECODE", None)  # set on some machines: cache nothing
     start = time.perf_counter()
     subprocess.run(command, env=environment, stdout=subprocess.DEVNULL, check=True)
     return time.perf_counter() - start

@@ -86,7 +86,7 @@ def test_replay_command_errors():
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (.ci/run installs it)")
+@pytest.mark.skipif(CHROMIUM is None, reason="Chromium is not installed (./test.sh installs it)")
 def test_replay_renders_in_a_browser(html, tmp_path):
     page, shot = tmp_path / "replay.html", tmp_path / "shot.png"
     page.write_text(html)

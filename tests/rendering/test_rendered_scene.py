@@ -104,3 +104,25 @@ def test_what_is_left_is_the_perspective_bias_of_a_sphere(measured):
         # the out-of-plane dots (4 and 5) included.
         bias = np.linalg.norm(centre - analytic, axis=1)
         assert np.all(np.linalg.norm(rendered - analytic, axis=1) <= bias + 0.15), name
+
+
+def test_no_egl_library_is_one_line(monkeypatch, capsys):
+    """Without Debian's libegl1 a rendered run ends with one line naming the package."""
+    from drake_vs import cli
+    from drake_vs.rendering import scene
+
+    real_cdll = scene.ctypes.CDLL
+
+    def without_egl(name, *args, **kwargs):
+        if "libEGL" in str(name):
+            raise OSError(f"{name}: cannot open shared object file")
+        return real_cdll(name, *args, **kwargs)
+
+    monkeypatch.setattr(scene.ctypes, "CDLL", without_egl)
+    status = cli.main(["run", "--method", "pbvs", "--task", "general-motion", "--amount",
+                       "30", "--set", "{sensor: {rendered: true}, horizon_s: 0.2, "
+                       "camera: {image_size_px: [322, 244], principal_point_px: [161, 122]}}"])
+    lines = capsys.readouterr().err.splitlines()
+    assert status == 2
+    assert lines == ["drake-vs: error: rendered images need the EGL library libEGL.so.1, "
+                     "which is missing: install Debian's libegl1 (apt-get install libegl1)"]
