@@ -224,7 +224,9 @@ class Scenario:
                                  max_step_size_s=self.simulator_config.max_step_size,
                                  frame_period_s=sensor.resolved_frame_period_s(),
                                  latency_frames=sensor.latency_frames,
-                                 points=len(self.target.points_O), joints=joints),
+                                 points=len(self.target.points_O), joints=joints,
+                                 image_size_px=(tuple(self.camera.image_size_px)
+                                                if sensor.rendered else None)),
                    self.limits)
 
 # The largest gain λ a scenario may set, 1/s: beyond it a run's time constant falls towards

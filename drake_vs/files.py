@@ -48,18 +48,22 @@ def _kind(mode: int) -> str:
     return "not a regular file"
 
 
-def _destination(path: Path, create_parents: bool) -> tuple[Path, int | None]:
-    """The file to replace (a symlink's target) and its permission bits, if it exists."""
-    target = Path(os.path.realpath(path))
+def _destination(path: Path, create_parents: bool, follow_links: bool = True
+                 ) -> tuple[Path, int | None]:
+    """The file to replace (a symlink's target, with ``follow_links``) and its permission
+    bits, if it is a regular file."""
+    target = Path(os.path.realpath(path)) if follow_links else path
     try:
-        mode = os.stat(target).st_mode
+        mode = (os.stat(target) if follow_links else os.lstat(target)).st_mode
     except FileNotFoundError:
         mode = None
     except OSError as error:  # a symlink loop, a path through a file, no permission
         raise OutputPathError(f"cannot write results to {path}: {error.strerror}") from None
     if mode is not None and not stat.S_ISREG(mode):
-        raise OutputPathError(f"cannot write results to {path}: it is {_kind(mode)}, "
-                              "not a regular file")
+        if follow_links or stat.S_ISDIR(mode):
+            raise OutputPathError(f"cannot write results to {path}: it is {_kind(mode)}, "
+                                  "not a regular file")
+        mode = None  # a link or a special file: the rename replaces it, not what it names
     if not target.parent.is_dir():
         if not create_parents or target.parent.exists():
             problem = "is not a folder" if target.parent.exists() else "does not exist"
@@ -82,7 +86,8 @@ def check_output_path(path: Path) -> Path:
     return _destination(Path(path), create_parents=False)[0]
 
 
-def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = True) -> Path:
+def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = True,
+                           follow_links: bool = True) -> Path:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
 
     Args:
@@ -91,6 +96,9 @@ def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = Tr
         data: the whole content.
         create_parents: make missing folders above ``path`` (for folders the program
             chooses); False for a path a user gave, whose folder must exist.
+        follow_links: False to replace ``path`` itself, whatever is there but a folder (a
+            symlink, a FIFO): nothing is written where a link points (the run store's own
+            files).
 
     Returns:
         The file written (``path``'s target when it is a symlink).
@@ -100,7 +108,7 @@ def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = Tr
             folder (with ``create_parents=False``).
         OSError: when writing fails (a full disk); no temporary file is left.
     """
-    target, mode = _destination(Path(path), create_parents)
+    target, mode = _destination(Path(path), create_parents, follow_links)
     prefix = f".{target.name[:100]}~{host_name()}~{os.getpid()}~"
     descriptor, temporary = tempfile.mkstemp(dir=target.parent, prefix=prefix)
     try:

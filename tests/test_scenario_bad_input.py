@@ -136,3 +136,35 @@ def test_configuration_files_that_are_not_yaml_text_are_one_line(tmp_path, capsy
     assert cli.main(["plot", "--method", "pbvs", "--task", "general-motion", "--amount",
                      "10", "--out", str(binary)]) == 2
     assert "is not a folder" in capsys.readouterr().err
+
+
+def test_a_rendered_camera_counts_its_renders_and_their_memory():
+    # The default rendered run: 30 s of frames every 1/30 s, 900 frames of 1024 × 1024.
+    renders = 30 * 30 * 1024 * 1024
+    base = "{sensor: {rendered: true}, limits: {max_rendered_pixels: %r}}"
+    load_scenario(data=base % (renders * (1 + 1e-9))).validate()
+    message = _one_line_error(lambda: load_scenario(data=base % (renders * (1 - 1e-6)))
+                              .validate())
+    assert "limits.max_rendered_pixels" in message and "1024 × 1024" in message
+    fast = load_scenario(data="{sensor: {rendered: true, frame_period_s: 1.0e-4}}")
+    assert "sensor.frame_period_s" in _one_line_error(fast.validate)
+    # 4000 × 4000 pixels at 72 B each hold 1,099 MiB, over the default 1,024, for any horizon.
+    large = ("{sensor: {rendered: true}, horizon_s: 0.1, camera: {image_size_px: [4000, 4000], "
+             "principal_point_px: [2000, 2000]}%s}")
+    message = _one_line_error(lambda: load_scenario(data=large % "").validate())
+    assert "camera.image_size_px = [4000, 4000]" in message
+    assert "limits.max_memory_mib" in message
+    load_scenario(data=large % ", limits: {max_memory_mib: 1200}").validate()
+
+
+@pytest.mark.parametrize(("camera", "named"), [
+    ("{image_size_px: [640, 480]}", "v coordinate 512 must lie inside the rendered image, "
+     "in (0, 480)"),
+    ("{image_size_px: [1024, 1]}", "in (0, 1)"),
+    ("{principal_point_px: [-3, 512]}", "u coordinate -3"),
+    ("{principal_point_px: [1024, 512]}", "u coordinate 1024"),
+])
+def test_a_rendered_principal_point_outside_the_image_is_one_line(camera, named):
+    scenario = load_scenario(data=f"{{sensor: {{rendered: true}}, camera: {camera}}}")
+    message = _one_line_error(scenario.validate)
+    assert named in message and "camera.principal_point_px" in message

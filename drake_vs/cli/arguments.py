@@ -84,7 +84,7 @@ def parser() -> argparse.ArgumentParser:
                          metavar="YAML", help="YAML text of Scenario fields")
     plot.add_argument("--view-times", type=_times, default=None, metavar="T1,T2,...",
                       help="for a rendered camera: the times (s) of its views, comma "
-                      "separated (default: four, from the start to the end)")
+                      "separated (default: four, from the start to the end; at most 12)")
     plot.add_argument("--out", type=Path, default=Path("plots"),
                       help="folder for the figures (default: ./plots)")
     replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")

@@ -37,12 +37,14 @@ def _methods(args: argparse.Namespace) -> list[str]:
 
 def plot_command(args: argparse.Namespace) -> int:
     """``drake-vs plot``: one run's plots, as PNG and SVG."""
+    from drake_vs.presentation.camera_views import check_view_times
     from drake_vs.presentation.plots import write_plots
     from drake_vs.simulate import run
 
     methods = _methods(args)
     if len(methods) != 1:
         raise ConfigError("plot takes one --method")
+    check_view_times(args.view_times)
     scenario = _scenario(args, methods[0])
     if args.out.exists() and not args.out.is_dir():
         raise ConfigError(f"--out {args.out} is not a folder")

@@ -5,6 +5,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
+from drake_vs.errors import ConfigError
 from drake_vs.presentation.replay_view import sample_at
 from drake_vs.presentation.style import law_name
 from drake_vs.rendering.scene import TargetView
@@ -12,10 +13,24 @@ from drake_vs.simulate import RunResult
 
 # How many views when no times are chosen: evenly from the start to the end of the run.
 DEFAULT_VIEWS = 4
+# The most views one figure shows: each is a rendered image and a panel 4 inches wide.
+MAX_VIEWS = 12
+
+
+def check_view_times(times: list[float] | None) -> None:
+    """Raise ConfigError for more than MAX_VIEWS times."""
+    if times is not None and len(times) > MAX_VIEWS:
+        raise ConfigError(f"--view-times: {len(times)} times, more than the {MAX_VIEWS} views "
+                          "one figure shows; choose fewer")
 
 
 def view_times(result: RunResult, times: list[float] | None = None) -> np.ndarray:
-    """The chosen times within the run (clipped to it), or DEFAULT_VIEWS evenly spread."""
+    """The chosen times within the run (clipped to it), or DEFAULT_VIEWS evenly spread.
+
+    Raises:
+        ConfigError: for more than MAX_VIEWS times.
+    """
+    check_view_times(times)
     end = float(result.t[-1])
     if not times:
         return np.linspace(0.0, end, DEFAULT_VIEWS)

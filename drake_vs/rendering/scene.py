@@ -60,15 +60,25 @@ def check_renderer() -> None:
 
 
 def image_size(camera: PinholeCamera) -> tuple[int, int]:
-    """(width, height) of the rendered image: the camera's, which must be whole pixels.
+    """(width, height) of the rendered image: the camera's, which must be whole pixels, with
+    the principal point inside it (as Drake's CameraInfo requires: 0 < c < size).
 
     Raises:
-        ConfigError: for a size that is not a whole number of pixels, at least 1.
+        ConfigError: for a size that is not a whole number of pixels, at least 1, or a
+            principal point on or outside the image's border.
     """
     width, height = camera.image_size_px
     if not all(float(size).is_integer() and size >= 1 for size in (width, height)):
         raise ConfigError(f"camera.image_size_px must be whole pixels >= 1 to render, got "
                           f"{camera.image_size_px}")
+    for axis, centre, size in zip("uv", camera.principal_point_px, (width, height),
+                                  strict=True):
+        if not 0 < centre < size:
+            raise ConfigError(
+                f"camera.principal_point_px: its {axis} coordinate {centre:g} must lie inside "
+                f"the rendered image, in (0, {size:g}) (camera.image_size_px = "
+                f"[{width:g}, {height:g}]); for the image's centre set principal_point_px: "
+                f"[{width / 2:g}, {height / 2:g}]")
     return int(width), int(height)
 
 

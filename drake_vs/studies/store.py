@@ -15,11 +15,13 @@ garbage, another run's, or of the earlier format without checksums) counts as no
 it is moved to ``quarantine/`` with a warning, and the run is redone.
 """
 
+import errno
 import functools
 import hashlib
 import io
 import json
 import os
+import stat
 import time
 import warnings
 from pathlib import Path
@@ -37,6 +39,10 @@ RECORD_FORMAT = "drake_vs.run-record/2"
 QUARANTINE = "quarantine"
 # A file modified this recently (ns) is hashed afresh each time (as git's "racy clean").
 SETTLED_NS = 2_000_000_000
+# The most bytes a stored file is read to: a record (its summary), its trajectories. A larger
+# file is not the store's and is set aside unread.
+MAX_RECORD_BYTES = 16 * 2**20
+MAX_TRAJECTORY_BYTES = 512 * 2**20
 
 
 class StoreRecordError(OSError):
@@ -113,15 +119,33 @@ class _InvalidError(Exception):
     """A stored file that fails its check; the message says how."""
 
 
-def _read(path: Path) -> tuple[bytes, int] | None:
-    """A file's bytes and inode; None when there is none."""
+def _read(path: Path, limit: int) -> tuple[bytes, int] | None:
+    """A stored file's bytes and inode; None when there is none.
+
+    Only a regular file in the store's folder is read, to at most ``limit`` bytes: a symbolic
+    link (to /dev/zero, or anywhere outside the cache), a FIFO or a device is not followed,
+    opened for long, or read without end.
+    """
     try:
-        with open(path, "rb") as stream:
-            return stream.read(), os.fstat(stream.fileno()).st_ino
+        descriptor = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
     except FileNotFoundError:
         return None
     except OSError as error:
+        if error.errno == errno.ELOOP:
+            raise _InvalidError("is a symbolic link, not a file of the store") from None
         raise _InvalidError(f"cannot be read ({error.strerror})") from None
+    info = os.fstat(descriptor)
+    if not stat.S_ISREG(info.st_mode):
+        os.close(descriptor)
+        raise _InvalidError("is not a regular file (a FIFO, a device or a folder)")
+    with os.fdopen(descriptor, "rb") as stream:
+        try:
+            data = stream.read(limit + 1)
+        except OSError as error:
+            raise _InvalidError(f"cannot be read ({error.strerror})") from None
+    if len(data) > limit:
+        raise _InvalidError(f"is larger than a stored file can be ({limit // 2**20} MiB)")
+    return data, info.st_ino
 
 
 def _body(data: bytes, key: str) -> dict:
@@ -191,7 +215,7 @@ class RunStore:
         path = self.record_path(key)
         read = None
         try:
-            read = _read(path)
+            read = _read(path, MAX_RECORD_BYTES)
             return None if read is None else _body(read[0], key)
         except _InvalidError as problem:
             self._set_aside(path, None if read is None else read[1], str(problem))
@@ -204,7 +228,7 @@ class RunStore:
         path = self.trajectory_path(key)
         read = None
         try:
-            read = _read(path)
+            read = _read(path, MAX_TRAJECTORY_BYTES)
             if read is None:
                 return None
             if hashlib.sha256(read[0]).hexdigest() != body["trajectory_sha256"]:
@@ -236,9 +260,10 @@ class RunStore:
             data = buffer.getvalue()
             body["trajectory_sha256"] = hashlib.sha256(data).hexdigest()
         text = json.dumps({**body, "sha256": _checksum(body)}, allow_nan=False)
+        # The store's own files: a link planted in their place is replaced, never followed.
         if data is not None:
-            write_bytes_atomically(self.trajectory_path(key), data)
-        write_bytes_atomically(self.record_path(key), text.encode("utf-8"))
+            write_bytes_atomically(self.trajectory_path(key), data, follow_links=False)
+        write_bytes_atomically(self.record_path(key), text.encode("utf-8"), follow_links=False)
 
     def _required(self, key: str) -> dict:
         body = self._verified(key)

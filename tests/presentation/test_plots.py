@@ -100,3 +100,18 @@ def test_overview_is_titled_with_the_law_as_the_figures_name_it(result):
     figure = plots.overview(result)
     assert figure.get_suptitle() == (
         f"IBVS, general-motion 40: {result.metrics.termination}")
+
+
+def test_too_many_views_are_refused_before_simulating(capsys, tmp_path):
+    from drake_vs import cli
+    from drake_vs.presentation.camera_views import MAX_VIEWS
+
+    times = ",".join(str(0.1 * i) for i in range(MAX_VIEWS + 1))
+    status = cli.main(["plot", "--method", "pbvs", "--task", "general-motion", "--amount",
+                       "30", "--set", "{sensor: {rendered: true}}", "--view-times", times,
+                       "--out", str(tmp_path)])
+    assert status == 2
+    assert capsys.readouterr().err.splitlines() == [
+        f"drake-vs: error: --view-times: {MAX_VIEWS + 1} times, more than the {MAX_VIEWS} "
+        "views one figure shows; choose fewer"]
+    assert not list(tmp_path.iterdir())

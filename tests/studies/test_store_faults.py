@@ -67,8 +67,47 @@ def tamper(path: Path) -> None:
     path.write_text(json.dumps(record))
 
 
+PRECIOUS = b"a user's file outside the cache"
+
+
+def link_outside(path: Path, *, dangling: bool = False) -> None:
+    """``path`` made a symbolic link to a file outside the cache: ``precious.txt``, or
+    (``dangling``) ``nothing-here.txt``, which does not exist."""
+    outside = path.parents[2] / ("nothing-here.txt" if dangling else "precious.txt")
+    if not dangling:
+        outside.write_bytes(PRECIOUS)
+    path.unlink()
+    path.symlink_to(outside)
+
+
+def replaced(path: Path, how) -> None:
+    path.unlink()
+    how(path)
+
+
+def too_large(path: Path, limit: int) -> None:
+    path.write_bytes(b"")
+    os.truncate(path, limit + 1)  # sparse: no disk used
+
+
 # Each fault: (which file of the first run it breaks, how).
 FAULTS = {
+    "a link outside the cache": ("json", lambda path, other: link_outside(path)),
+    "a dangling link outside the cache": ("json", lambda path, other: link_outside(
+        path, dangling=True)),
+    "a link to /dev/zero": ("json", lambda path, other: replaced(
+        path, lambda p: p.symlink_to("/dev/zero"))),
+    "a FIFO": ("json", lambda path, other: replaced(path, os.mkfifo)),
+    "larger than a record can be": ("json", lambda path, other: too_large(
+        path, store_module.MAX_RECORD_BYTES)),
+    "trajectories linked outside the cache": ("npz", lambda path, other: link_outside(path)),
+    "trajectories a dangling link": ("npz", lambda path, other: link_outside(
+        path, dangling=True)),
+    "trajectories a link to /dev/zero": ("npz", lambda path, other: replaced(
+        path, lambda p: p.symlink_to("/dev/zero"))),
+    "trajectories a FIFO": ("npz", lambda path, other: replaced(path, os.mkfifo)),
+    "trajectories too large": ("npz", lambda path, other: too_large(
+        path, store_module.MAX_TRAJECTORY_BYTES)),
     "garbage": ("json", lambda path, other: path.write_bytes(b"\x00\xffnot a record")),
     "cut short": ("json", lambda path, other: cut_short(path)),
     "empty": ("json", lambda path, other: path.write_bytes(b"")),
@@ -106,6 +145,11 @@ def test_a_bad_file_is_set_aside_and_its_run_redone(clean_study, tmp_path, fault
     for name, values in clean.trajectories[0].items():
         np.testing.assert_array_equal(again.trajectories[0][name], values)
     assert study(tmp_path / "study").ran == 0  # redone for good
+    # Nothing was written where a link pointed, and the redone run's files are the store's.
+    outside = tmp_path / "precious.txt"
+    assert not outside.exists() or outside.read_bytes() == PRECIOUS
+    assert not (tmp_path / "nothing-here.txt").exists()
+    assert broken.is_file() and not broken.is_symlink()
 
 
 def test_a_whole_cache_of_the_earlier_format_warns_once(tmp_path):
