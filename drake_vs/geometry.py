@@ -15,16 +15,28 @@ import math
 import numpy as np
 from numba import njit
 
+# The termination reasons (docs/metrics.md) that degenerate geometry, a law or the arm may
+# state by raising DegenerateGeometryError; the others (converged, horizon, a feature that
+# left the image or was lost, unreachable) only the run's own checks state.
+DEGENERATE_REASONS = ("point_behind_camera", "singular", "estimator_failed", "diverged",
+                      "joint_limit", "law_error")
+
 
 class DegenerateGeometryError(ValueError):
     """A configuration where a law or a projection is undefined.
 
-    ``reason`` is one of the termination reasons (docs/metrics.md) (``"point_behind_camera"``,
-    ``"singular"`` or ``"estimator_failed"``), so that a simulation can end with it instead of
-    a traceback.
+    ``reason`` is one of the termination reasons (docs/metrics.md) in DEGENERATE_REASONS
+    (``"point_behind_camera"``, ``"singular"``, ``"estimator_failed"``, …), so that a
+    simulation can end with it instead of a traceback. Any other reason (a law from outside
+    the package that claims ``"converged"``, say) becomes ``"law_error"``, saying so.
     """
 
     def __init__(self, message: str, *, reason: str) -> None:
+        if reason not in DEGENERATE_REASONS:
+            message = (f"a law stated the termination reason {reason!r}, which only the run "
+                       f"itself states (a law may state: {', '.join(DEGENERATE_REASONS)}): "
+                       f"{message}")
+            reason = "law_error"
         super().__init__(message)
         self.reason = reason
 

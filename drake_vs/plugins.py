@@ -12,10 +12,12 @@ of ``X_CO``, ``homography``, ``image_points`` and ``depths``. An estimator's inp
 
 from __future__ import annotations
 
+import functools
 import importlib
 import importlib.metadata
 import inspect
 import re
+import warnings
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -41,10 +43,35 @@ def is_path(name: str) -> bool:
     return isinstance(name, str) and ":" in name
 
 
+class PluginWarning(UserWarning):
+    """An installed law or estimator that is not used (its name is a built-in one's)."""
+
+
+def built_in_names(group: str) -> tuple[str, ...]:
+    """The names the package's own laws or estimators take: an installed one never replaces
+    them."""
+    if group == LAW_GROUP:
+        from drake_vs.methods import METHODS  # (methods imports this module)
+
+        return tuple(METHODS)
+    return ("auto", "none", *(name for names in BUILT_IN_ESTIMATORS.values()
+                              for name in names))
+
+
 @cache
 def installed(group: str) -> dict[str, importlib.metadata.EntryPoint]:
-    """The entry points of ``group`` that installed packages offer, by name."""
-    return {point.name: point for point in importlib.metadata.entry_points(group=group)}
+    """The entry points of ``group`` that installed packages offer, by name; one whose name
+    is a built-in law's or estimator's is left out, with a warning."""
+    points = {}
+    for point in importlib.metadata.entry_points(group=group):
+        if point.name in built_in_names(group):
+            warnings.warn(f"the installed {_what(group)} {point.name!r} (entry point "
+                          f"{point.value}) is not used: {point.name!r} names a built-in "
+                          f"{_what(group)}; register it under another name", PluginWarning,
+                          stacklevel=2)
+            continue
+        points[point.name] = point
+    return points
 
 
 def is_external(name: str, group: str) -> bool:
@@ -92,19 +119,32 @@ def source_files(name: str, group: str) -> list[str]:
     if not is_external(name, group):
         return []
     try:
-        path = inspect.getsourcefile(inspect.getmodule(load(name, group)))
+        target = load(name, group)
+        while isinstance(target, functools.partial):  # the partial's function, not functools
+            target = target.func
+        path = inspect.getsourcefile(inspect.getmodule(target))
     except (ConfigError, TypeError):
         return []
     return [str(Path(path).resolve())] if path else []
 
 
 def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSystem:
-    """``factory`` called with those of ``arguments`` that it accepts."""
+    """``factory`` called with those of ``arguments`` that it accepts: a LeafSystem class, or
+    a Python function (or a ``functools.partial`` of one) that makes one. Nothing else is
+    called (``sys:exit``, ``os:abort``, ``builtins:breakpoint`` are named, not run)."""
     from pydrake.systems.framework import LeafSystem
 
-    if not callable(factory):
-        raise ConfigError(f"{what} {name!r}: {type(factory).__name__} is not a LeafSystem "
-                          "class or a factory of one")
+    inner = factory
+    while isinstance(inner, functools.partial):
+        inner = inner.func
+    if inspect.isclass(inner) and not issubclass(inner, LeafSystem):
+        raise ConfigError(f"{what} {name!r}: the class {inner.__name__} is not a LeafSystem; "
+                          "it was not called")
+    if not (inspect.isclass(inner) or inspect.isfunction(inspect.unwrap(inner))
+            or inspect.ismethod(inner)):
+        kind = type(inner).__name__ if callable(inner) else type(factory).__name__
+        raise ConfigError(f"{what} {name!r}: {kind} is not a LeafSystem class or a factory "
+                          "of one (a Python function that makes one); it was not called")
     try:
         parameters = inspect.signature(factory).parameters.values()
     except (TypeError, ValueError):
@@ -117,7 +157,7 @@ def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSyste
         chosen = {key: value for key, value in arguments.items() if key in accepted}
     try:
         system = factory(**chosen)
-    except Exception as error:
+    except (Exception, SystemExit) as error:  # a plug-in's sys.exit is its failure, said so
         raise ConfigError(f"{what} {name!r}: making it failed: {type(error).__name__}: "
                           f"{error}") from None
     if not isinstance(system, LeafSystem):

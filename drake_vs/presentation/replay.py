@@ -10,8 +10,10 @@ on an arm also shows the arm, animated along its logged joint trajectory (``repl
 ``Meshcat.StaticHtml()`` inlines the viewer and every command, so the file opens offline.
 """
 
+import html
 import logging
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -154,12 +156,13 @@ def _legend(results: list[RunResult]) -> str:
     swatch = "display:inline-block;width:14px;height:14px;margin-right:6px"
     items = "".join(
         f'<div><span style="{swatch};background:{law_colour(r.scenario.method)}"></span>'
-        f"{law_name(r.scenario.method)}{' (arm)' if r.scenario.arm is not None else ''}: "
-        f"{r.metrics.termination}</div>" for r in results)
+        f"{html.escape(law_name(r.scenario.method))}"
+        f"{' (arm)' if r.scenario.arm is not None else ''}: "
+        f"{html.escape(r.metrics.termination)}</div>" for r in results)
     scenario = results[0].scenario
     return (f'<div id="drake-vs-legend" style="position:fixed;top:10px;left:10px;'
             f"background:rgba(255,255,255,0.85);padding:8px;font:13px sans-serif;"
-            f'z-index:10"><b>{scenario.task} {scenario.amount:g}</b>{items}'
+            f'z-index:10"><b>{html.escape(scenario.task)} {scenario.amount:g}</b>{items}'
             f'<div><span style="{swatch};background:{_hex(TARGET_COLOUR)}"></span>target'
             "</div></div>")
 
@@ -225,7 +228,8 @@ def replay_html(results: list[RunResult]) -> str:
         drawn = []  # every point drawn, in W, to frame the view when an arm is shown
         for index, result in enumerate(results):
             # Side by side: run i's whole scene is moved along x by its offset.
-            root = f"/laws/{index}_{result.scenario.method}"
+            # (A law's name may hold any character: the path keeps only safe ones.)
+            root = f"/laws/{index}_{re.sub(r'[^A-Za-z0-9_.-]', '_', result.scenario.method)}"
             offset = side_by_side_offset(index, len(results))
             meshcat.SetTransform(root, RigidTransform(offset))
             drawn += [points + offset
@@ -233,11 +237,11 @@ def replay_html(results: list[RunResult]) -> str:
         meshcat.SetAnimation(animation)
         # A view from the side of the goal that frames every scene (and arm) drawn.
         meshcat.SetCameraPose(*view_for(np.vstack(drawn), len(results)))
-        html = meshcat.StaticHtml()
+        page = meshcat.StaticHtml()
     finally:
         del meshcat
     overlay = _legend(results) + camera_view_panel(results, times, FRAMES_PER_SECOND)
-    return html.replace("</body>", overlay + "\n</body>", 1)
+    return page.replace("</body>", overlay + "\n</body>", 1)
 
 
 def write_replay(path: Path, results: list[RunResult]) -> Path:

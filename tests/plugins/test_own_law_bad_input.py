@@ -31,6 +31,14 @@ BAD_LAWS = [
     ("support.bad_laws:NOT_A_LAW", "int is not a LeafSystem class or a factory of one"),
     ("support.bad_laws:returns_a_number", "gave a float, not a LeafSystem"),
     ("support.bad_laws:raises", "making it failed: RuntimeError: this law cannot be made"),
+    ("support.bad_laws:exits", "making it failed: SystemExit: 3"),
+    ("support.bad_laws:ExitsWhenMade", "making it failed: SystemExit: 0"),
+    # Callables that make no LeafSystem are named, never called.
+    ("sys:exit", "builtin_function_or_method is not a LeafSystem class or a factory of one "
+     "(a Python function that makes one); it was not called"),
+    ("builtins:exit", "Quitter is not a LeafSystem class or a factory of one"),
+    ("builtins:breakpoint", "builtin_function_or_method is not a LeafSystem class"),
+    ("collections:OrderedDict", "the class OrderedDict is not a LeafSystem; it was not called"),
     ("support.bad_laws:NoTwist", "has no output port 'V_C' (it has: twist)"),
     ("support.bad_laws:ShortTwist", "its output 'V_C' must be a vector of 6"),
     ("support.bad_laws:UnknownInput", "input port 'wrench' is none the builder can feed"),
@@ -105,6 +113,8 @@ def test_an_estimator_that_gives_what_the_law_does_not_read(capsys):
     ("NonFiniteNearTheGoal", "diverged", "the law's command is not finite at t = "),
     ("RaisesNearTheGoal", "law_error",
      "the law raised KeyError: 'no twist this near the goal' at t = "),
+    ("ClaimsConvergedNearTheGoal", "law_error",
+     "a law stated the termination reason 'converged', which only the run itself states"),
 ])
 def test_a_law_that_fails_mid_run_ends_it_with_a_stated_reason(capsys, law, termination,
                                                                message):

@@ -3,6 +3,7 @@ the tests as ``support.bad_laws:Name``: objects that are no law, systems without
 law must have, and laws that become undefined, non-finite or fail part-way through a run."""
 
 import math
+import sys
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -23,6 +24,19 @@ FAILS_BELOW_RAD = math.pi / 4
 def returns_a_number(*, gain: float) -> float:
     """A factory that gives something other than a system."""
     return gain
+
+
+def exits(*, gain: float) -> LeafSystem:
+    """A factory that ends the process (as a careless plug-in's ``sys.exit`` would)."""
+    sys.exit(3)
+
+
+class ExitsWhenMade(LeafSystem):
+    """A law whose constructor calls ``sys.exit(0)``."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        sys.exit(0)
 
 
 def raises(*, X_OD: RigidTransform) -> LeafSystem:
@@ -68,6 +82,16 @@ class SingularNearTheGoal(PbvsController):
     def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
             raise DegenerateGeometryError("undefined this near the goal", reason="singular")
+        return super().velocity(X_CO, X_CD)
+
+
+class ClaimsConvergedNearTheGoal(PbvsController):
+    """PBVS, which claims the run converged (DegenerateGeometryError, ``converged``) within
+    FAILS_BELOW_RAD of the goal's rotation: a reason only the run itself may state."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            raise DegenerateGeometryError("close enough", reason="converged")
         return super().velocity(X_CO, X_CD)
 
 
