@@ -14,12 +14,13 @@ that a configuration asks for behind a law in a ``DiagramBuilder``::
 import dataclasses as dc
 import math
 
-from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort, PortDataType
 
 from drake_vs.config_types import check_fields
 from drake_vs.control.adaptive_gain import AdaptiveGain
 from drake_vs.control.saturation import TwistSaturation
 from drake_vs.errors import ConfigError
+from drake_vs.port_fit import describe
 
 
 def _check_positive(value: float, name: str) -> None:
@@ -77,6 +78,10 @@ def check_adaptive_gain(controller: LeafSystem, law: str) -> None:
     if not controller.HasOutputPort("error"):
         raise ConfigError(f'law {law!r}: the adaptive gain needs the law\'s error (an output '
                           'port named "error")')
+    error = controller.GetOutputPort("error")
+    if error.get_data_type() != PortDataType.kVectorValued or error.size() < 1:
+        raise ConfigError(f"law {law!r}: the adaptive gain needs the law's error as a vector "
+                          f"of at least 1 value; its output 'error' is {describe(error)}")
 
 
 def add_command_stages(builder: DiagramBuilder, controller: LeafSystem, *,

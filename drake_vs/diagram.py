@@ -30,6 +30,7 @@ from drake_vs.estimation import (
 )
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.measurement import add_measurement, add_projection
+from drake_vs.port_fit import check_fit, connect, describe
 from drake_vs.projection import CameraProjection
 from drake_vs.rendering.sphere_image import dot_diameters_px
 from drake_vs.rendering.tracker import DotTracker
@@ -177,8 +178,22 @@ def check_buildable(scenario: Scenario) -> None:
     """Raise ConfigError if a loop cannot be built for the scenario (the checks that
     ``make_diagram`` makes, without building it)."""
     controller = make_controller(scenario)
+    estimator, estimator_input = make_estimator(scenario, goal_image_px(scenario))
     plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
-                           make_estimator(scenario, goal_image_px(scenario))[0])
+                           estimator)
+    # What the loop's signals carry, as port_fit.describe says it, and their ports' fit.
+    points = len(scenario.target.points_O)
+    given = {"image_points": f"a vector of {2 * points}", "depths": f"a vector of {points}",
+             "X_WC": "a RigidTransform"}
+    if estimator is not None:
+        check_fit(estimator.GetInputPort(estimator_input), given[estimator_input],
+                  estimator_input, f"estimator {scenario.resolved_estimator()!r}")
+        estimate = plugins.estimate_of(estimator)
+        given[estimate] = describe(estimator.GetOutputPort(estimate))
+    for i in range(controller.num_input_ports()):
+        port = controller.get_input_port(i)
+        if port.get_name() in given:
+            check_fit(port, given[port.get_name()], port.get_name(), f"law {scenario.method!r}")
     if scenario.adaptive_gain is not None:
         check_adaptive_gain(controller, scenario.method)
     if scenario.arm is not None:
@@ -239,15 +254,16 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     estimator = None
     if estimator_system is not None:
         estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
-        builder.Connect(X_WC if estimator_input == "X_WC" else image_points,
-                        estimator.GetInputPort(estimator_input))
+        connect(builder, X_WC if estimator_input == "X_WC" else image_points,
+                estimator.GetInputPort(estimator_input),
+                f"estimator {scenario.resolved_estimator()!r}")
         given = plugins.estimate_of(estimator)
         sources[given] = estimator.GetOutputPort(given)
     # Each controller input is fed by name: X_CO or homography from the estimator,
     # image_points and depths from the camera.
     for i in range(controller.num_input_ports()):
         port = controller.get_input_port(i)
-        builder.Connect(sources[port.get_name()], port)
+        connect(builder, sources[port.get_name()], port, f"law {scenario.method!r}")
     # The twist that drives the camera: the law's, through the adaptive gain and the
     # saturation when the scenario asks for them (docs/command-shaping.md).
     V_C = add_command_stages(builder, controller, saturation=scenario.saturation,

@@ -4,7 +4,9 @@ modules it needs when it runs."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import sys
 from typing import TYPE_CHECKING
 
 from drake_vs.errors import ConfigError
@@ -90,11 +92,12 @@ def run_command(args: argparse.Namespace) -> int:
     """``drake-vs run``: one law on one task; prints the metrics."""
     from drake_vs.simulate import run
 
-    result = run(scenario=_scenario(args))
-    if args.json:
+    if args.json:  # stdout is one JSON object: what a law or estimator prints goes to stderr
+        with contextlib.redirect_stdout(sys.stderr):
+            result = run(scenario=_scenario(args))
         print(json.dumps(result.summary(), allow_nan=False))
-    else:
-        _print_result(result)
+        return 0
+    _print_result(run(scenario=_scenario(args)))
     return 0
 
 

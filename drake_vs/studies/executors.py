@@ -12,6 +12,7 @@ with a progress bar (tqdm: count, rate, time left; quiet when stderr is not a te
 import contextlib
 import dataclasses as dc
 import os
+import signal
 import socket
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -131,6 +132,7 @@ class ProcessPool:
         try:
             with sigint_ignored():  # the workers start with Ctrl-C ignored
                 pending = {pool.submit(run_batch, batch) for batch in work}
+            workers = list((getattr(pool, "_processes", None) or {}).values())
             while pending:
                 done, pending = wait(pending, timeout=watchdog.timeout(),
                                      return_when=FIRST_COMPLETED)
@@ -141,14 +143,29 @@ class ProcessPool:
                     on_batch(future.result())
         except BrokenProcessPool:
             end_pool(pool)
-            raise StudyStoppedError("a worker process ended while running (killed, or out of "
-                               "memory?); the runs stored so far are kept and a new start "
-                               "resumes") from None
+            raise StudyStoppedError(f"{how_a_worker_ended(workers)}; the runs stored so far "
+                                    "are kept and a new start resumes") from None
         except BaseException:  # a failed run, a stop or an interrupt: end the workers now
             with contextlib.suppress(Exception):  # the error being raised is the one to report
                 end_pool(pool)
             raise
         pool.shutdown()
+
+
+def how_a_worker_ended(workers: list) -> str:
+    """Why a pool broke, from its worker processes' exit codes: one ended by itself (a law's
+    or estimator's own code called os._exit or sys.exit), or was killed by a signal (out of
+    memory, or from outside). The pool ends the others with SIGTERM: that one says least."""
+    codes = [worker.exitcode for worker in workers if worker.exitcode is not None]
+    by_itself = [code for code in codes if code >= 0]
+    if by_itself:
+        return (f"a worker process ended by itself with status {by_itself[0]} while running "
+                "(a law's or estimator's own code called os._exit or sys.exit?)")
+    signals = sorted({-code for code in codes}, key=lambda number: number == signal.SIGTERM)
+    if signals:
+        return (f"a worker process was killed by {signal.Signals(signals[0]).name} while "
+                "running (out of memory, or killed from outside?)")
+    return "a worker process ended while running (killed, or out of memory?)"
 
 
 def end_pool(pool: ProcessPoolExecutor) -> None:

@@ -3,6 +3,7 @@ problem (exit status 2 through the command line), before anything runs; a law th
 undefined, non-finite or fails during a run ends it with a stated termination
 (docs/own-law.md)."""
 
+import json
 import math
 
 import pytest
@@ -43,6 +44,15 @@ BAD_LAWS = [
     ("support.bad_laws:ShortTwist", "its output 'V_C' must be a vector of 6"),
     ("support.bad_laws:UnknownInput", "input port 'wrench' is none the builder can feed"),
 ]
+# Inputs of the right names but of the wrong kinds or sizes: said before Drake connects them,
+# when a run's or a study's loop is built.
+MISWIRED_LAWS = [
+    ("support.bad_laws:pose_as_a_vector",
+     "its input 'X_CO' is a vector of 16, but it is fed a RigidTransform ('X_CO' of the loop)"),
+    ("support.bad_laws:short_image",
+     "its input 'image_points' is a vector of 8, but it is fed a vector of 12"),
+    ("support.bad_laws:depths_as_text", "its input 'depths' is a str, but it is fed a vector"),
+]
 
 
 def _one_line_naming(message: str, name: str, problem: str) -> None:
@@ -51,7 +61,8 @@ def _one_line_naming(message: str, name: str, problem: str) -> None:
     assert problem in message, message
 
 
-@pytest.mark.parametrize(("name", "problem"), BAD_LAWS, ids=[n for n, _ in BAD_LAWS])
+@pytest.mark.parametrize(("name", "problem"), BAD_LAWS + MISWIRED_LAWS,
+                         ids=[n for n, _ in BAD_LAWS + MISWIRED_LAWS])
 def test_a_bad_law_on_the_command_line_is_one_line_and_status_2(capsys, name, problem):
     status, out, err = drake_vs(capsys, "run", "--method", name, *ROTATION)
     assert status == 2
@@ -60,7 +71,8 @@ def test_a_bad_law_on_the_command_line_is_one_line_and_status_2(capsys, name, pr
     _one_line_naming(err, name, problem)
 
 
-@pytest.mark.parametrize(("name", "problem"), BAD_LAWS, ids=[n for n, _ in BAD_LAWS])
+@pytest.mark.parametrize(("name", "problem"), BAD_LAWS + MISWIRED_LAWS,
+                         ids=[n for n, _ in BAD_LAWS + MISWIRED_LAWS])
 @pytest.mark.parametrize("estimator", ["auto", "fiore"])
 def test_a_bad_law_is_a_config_error_before_a_run(name, problem, estimator):
     scenario = scenario_with(method=name, task="optical-axis-rotation", amount=90.0,
@@ -80,6 +92,16 @@ def test_a_study_with_a_bad_law_fails_validation(tmp_path, name, problem):
     with pytest.raises(ConfigError) as error:
         run_domain_study(study, results_dir=tmp_path, dask=DaskConfig(),
                          executor=ProcessPool(1))
+    _one_line_naming(str(error.value), name, problem)
+    assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").iterdir())
+
+
+@pytest.mark.parametrize(("name", "problem"), MISWIRED_LAWS, ids=[n for n, _ in MISWIRED_LAWS])
+def test_a_dask_study_with_a_miswired_law_stops_before_any_run(tmp_path, dask_client, name,
+                                                               problem):
+    study = DomainStudy(methods=["pbvs", name], sampling=PoseSampling(poses=2, seed=3))
+    with pytest.raises(ConfigError) as error:
+        run_domain_study(study, results_dir=tmp_path, dask=DaskConfig(), client=dask_client)
     _one_line_naming(str(error.value), name, problem)
     assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").iterdir())
 
@@ -128,6 +150,18 @@ def test_a_law_that_fails_mid_run_ends_it_with_a_stated_reason(capsys, law, term
     assert metrics["time_to_convergence_s"] is None
 
 
+@pytest.mark.parametrize(("law", "what"), [("WrongError", "a str"),
+                                           ("empty_error", "a vector of 0")])
+def test_a_law_whose_error_is_no_vector_under_the_adaptive_gain_is_one_line(capsys, law,
+                                                                            what):
+    status, _, err = drake_vs(capsys, "run", "--method", f"support.bad_laws:{law}", *ROTATION,
+                              "--set", "{adaptive_gain: {}}")
+    assert status == 2
+    assert err.splitlines() == [
+        f"drake-vs: error: law 'support.bad_laws:{law}': the adaptive gain needs the law's "
+        f"error as a vector of at least 1 value; its output 'error' is {what}"]
+
+
 def test_a_law_without_error_under_the_adaptive_gain_is_one_line(capsys):
     name = "support.bad_laws:NoError"
     status, _, err = drake_vs(capsys, "run", "--method", name, *ROTATION,
@@ -145,3 +179,11 @@ def test_a_law_without_error_under_the_adaptive_gain_fails_before_a_study_runs()
                              adaptive_gain={})
     with pytest.raises(ConfigError, match=f"law {name!r}: .*the adaptive gain needs"):
         check_buildable(scenario)
+
+
+def test_what_a_law_prints_leaves_json_output_one_object(capsys):
+    status, out, err = drake_vs(capsys, "run", "--method", "support.bad_laws:Chatty",
+                                *ROTATION, "--json")
+    assert status == 0
+    assert json.loads(out)["termination"] == "converged"
+    assert "chatty law: computing a twist" in err

@@ -152,7 +152,20 @@ def test_a_pool_worker_killed_is_one_error_and_keeps_the_stored_runs(tmp_path):
                             and "multiprocessing.spawn" in " ".join(c.cmdline())]
             os.kill(worker.pid, signal.SIGKILL)
 
-    with pytest.raises(StudyStoppedError, match="a worker process ended while running"):
+    with pytest.raises(StudyStoppedError, match="a worker process was killed by SIGKILL "
+                       r"while running \(out of memory, or killed from outside\?\)"):
         run_specs(specs, results_dir=tmp_path, executor=ProcessPool(workers=2),
                   on_result=kill_a_worker)
     assert len(list((tmp_path / "cache").glob("*.json"))) == len(stored) >= 1
+
+
+def test_a_law_that_ends_its_worker_is_named_so(tmp_path):
+    base = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
+    specs = [RunSpec.make(base, method="support.bad_laws:ExitsInAWorker",
+                          task="general-motion", amount=a) for a in range(1, 5)]
+    with pytest.raises(StudyStoppedError) as error:
+        run_specs(specs, results_dir=tmp_path, executor=ProcessPool(workers=2))
+    assert str(error.value) == (
+        "a worker process ended by itself with status 7 while running (a law's or "
+        "estimator's own code called os._exit or sys.exit?); the runs stored so far are kept "
+        "and a new start resumes")

@@ -3,6 +3,8 @@ the tests as ``support.bad_laws:Name``: objects that are no law, systems without
 law must have, and laws that become undefined, non-finite or fail part-way through a run."""
 
 import math
+import multiprocessing
+import os
 import sys
 
 import numpy as np
@@ -61,6 +63,57 @@ class ShortTwist(LeafSystem):
         self.DeclareVectorOutputPort("V_C", 3, lambda context, output: None)
 
 
+class WrongInputs(LeafSystem):
+    """A law whose inputs have the right names but the wrong kinds or sizes: ``kind`` picks
+    which (``X_CO`` a vector of 16, ``image_points`` a vector of 8, ``depths`` a string)."""
+
+    def __init__(self, kind: str) -> None:
+        super().__init__()
+        if kind == "X_CO":
+            self.DeclareVectorInputPort("X_CO", 16)
+            return_early = True
+        else:  # the pose as it should be, beside the wrong input
+            self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+            return_early = False
+        if not return_early and kind == "image_points":
+            self.DeclareVectorInputPort("image_points", 8)
+        elif not return_early:
+            self.DeclareAbstractInputPort("depths", AbstractValue.Make("no depths"))
+        self.DeclareVectorOutputPort("V_C", 6, lambda context, output: output.SetZero())
+
+
+def pose_as_a_vector() -> LeafSystem:
+    return WrongInputs("X_CO")
+
+
+def short_image() -> LeafSystem:
+    return WrongInputs("image_points")
+
+
+def depths_as_text() -> LeafSystem:
+    return WrongInputs("depths")
+
+
+class WrongError(PbvsController):
+    """PBVS whose ``error`` output is not a vector of at least 1 (``kind``: ``text``, or
+    ``empty`` for a vector of 0)."""
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float, kind: str = "text") -> None:
+        LeafSystem.__init__(self)
+        self._law = PbvsController(X_OD=X_OD, gain=gain)
+        self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+        self.DeclareVectorOutputPort("V_C", 6, lambda context, output: output.SetZero())
+        if kind == "text":
+            self.DeclareAbstractOutputPort("error", lambda: AbstractValue.Make("far"),
+                                           lambda context, output: None)
+        else:
+            self.DeclareVectorOutputPort("error", 0, lambda context, output: None)
+
+
+def empty_error(*, X_OD: RigidTransform, gain: float) -> LeafSystem:
+    return WrongError(X_OD=X_OD, gain=gain, kind="empty")
+
+
 class UnknownInput(LeafSystem):
     """A law with an input the builder cannot feed."""
 
@@ -92,6 +145,24 @@ class ClaimsConvergedNearTheGoal(PbvsController):
     def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
             raise DegenerateGeometryError("close enough", reason="converged")
+        return super().velocity(X_CO, X_CD)
+
+
+class Chatty(PbvsController):
+    """PBVS, which prints at every evaluation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        print("chatty law: computing a twist")
+        return super().velocity(X_CO, X_CD)
+
+
+class ExitsInAWorker(PbvsController):
+    """PBVS, which ends its process with ``os._exit(7)`` when it runs in a worker process
+    (never in the test's own)."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if multiprocessing.parent_process() is not None:
+            os._exit(7)
         return super().velocity(X_CO, X_CD)
 
 
