@@ -94,7 +94,7 @@ def load(name: str, group: str) -> object:
     if not is_path(name):
         try:
             return installed(group)[name].load()
-        except Exception as error:  # an installed package that fails to import
+        except (Exception, SystemExit) as error:  # a package that fails to import, or exits
             raise ConfigError(f"{what} {name!r} (entry point {installed(group)[name].value}): "
                               f"cannot load it: {type(error).__name__}: {error}") from None
     if not _PATH.match(name):
@@ -102,7 +102,7 @@ def load(name: str, group: str) -> object:
     module_name, _, attribute = name.partition(":")
     try:
         module = importlib.import_module(module_name)
-    except Exception as error:  # ImportError, or the module's own error as it runs
+    except (Exception, SystemExit) as error:  # ImportError, or the module's own error or exit
         raise ConfigError(f"{what} {name!r}: cannot import {module_name}: "
                           f"{type(error).__name__}: {error}") from None
     target = module

@@ -180,7 +180,7 @@ class Termination:
             return error.reason, f"{error} at t = {t:.4g} s"
         except np.linalg.LinAlgError as error:
             return "singular", f"linear algebra failed: {error} at t = {t:.4g} s"
-        except Exception as error:  # a law's own failure: the run ends with it stated
+        except (Exception, SystemExit) as error:  # a law's own failure (or exit): stated
             return "law_error", f"{law_error(error)} at t = {t:.4g} s"
         if not np.all(np.isfinite(rate)):
             return "diverged", f"the law's command is not finite at t = {t:.4g} s"

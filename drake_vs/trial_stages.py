@@ -36,7 +36,7 @@ class StageFault:
         return self.error.reason
 
 
-def law_error(error: Exception) -> DegenerateGeometryError:
+def law_error(error: BaseException) -> DegenerateGeometryError:
     """An exception that a law raised, as the reason ``law_error`` that ends a run."""
     return DegenerateGeometryError(f"the law raised {type(error).__name__}: {error}",
                                    reason="law_error")
@@ -78,7 +78,9 @@ class TrialStages:
         except np.linalg.LinAlgError as error:  # e.g. an SVD of a non-finite trial state
             fault = StageFault(DegenerateGeometryError(
                 f"linear algebra failed: {error}", reason="singular"), context.get_time())
-        except Exception as error:  # a law's own failure (one from outside the package, say)
+        # A law's own failure (one from outside the package, say); its sys.exit too, which
+        # would otherwise end the program without a word.
+        except (Exception, SystemExit) as error:
             fault = StageFault(law_error(error), context.get_time())
         if self._at_accepted_state(context):
             raise fault.error

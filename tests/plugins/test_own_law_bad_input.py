@@ -28,6 +28,7 @@ BAD_LAWS = [
      "'support.no_such_module'"),
     ("no_such_package.laws:Law", "cannot import no_such_package.laws: ModuleNotFoundError"),
     ("support.bad_laws:NoSuchLaw", "support.bad_laws has no 'NoSuchLaw'"),
+    ("support.exits_on_import:Law", "cannot import support.exits_on_import: SystemExit: 4"),
     ("support.bad_laws:", "not of the form package.module:Name"),
     ("support.bad_laws:NOT_A_LAW", "int is not a LeafSystem class or a factory of one"),
     ("support.bad_laws:returns_a_number", "gave a float, not a LeafSystem"),
@@ -135,6 +136,7 @@ def test_an_estimator_that_gives_what_the_law_does_not_read(capsys):
     ("NonFiniteNearTheGoal", "diverged", "the law's command is not finite at t = "),
     ("RaisesNearTheGoal", "law_error",
      "the law raised KeyError: 'no twist this near the goal' at t = "),
+    ("ExitsNearTheGoal", "law_error", "the law raised SystemExit: 3 at t = "),
     ("ClaimsConvergedNearTheGoal", "law_error",
      "a law stated the termination reason 'converged', which only the run itself states"),
 ])

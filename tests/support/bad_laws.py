@@ -166,6 +166,15 @@ class ExitsInAWorker(PbvsController):
         return super().velocity(X_CO, X_CD)
 
 
+class ExitsNearTheGoal(PbvsController):
+    """PBVS, which calls ``sys.exit(3)`` within FAILS_BELOW_RAD of the goal's rotation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            sys.exit(3)
+        return super().velocity(X_CO, X_CD)
+
+
 class NonFiniteNearTheGoal(PbvsController):
     """PBVS, whose twist is NaN within FAILS_BELOW_RAD of the goal's rotation."""
 
