@@ -111,6 +111,10 @@ class Termination:
         self._max_distance = scenario.divergence_factor * np.linalg.norm(
             loop.X_WD.translation() - self._p_WO
         )
+        # The most integrator steps a run may take: the bound that the cost check puts on the
+        # steps a horizon forces (drake_vs.cost) also bounds those a stiff law takes.
+        self._max_steps = scenario.limits.max_steps
+        self._steps = 0
         self.reason = "horizon"
         self.message = f"reached the horizon of {scenario.horizon_s:g} s"
 
@@ -147,7 +151,12 @@ class Termination:
         fault = self._trial_stages.fault
         self._trial_stages.accept(t, context.get_continuous_state_vector().CopyToVector())
         step, self._last_t = t - self._last_t, t
+        self._steps += step > 0  # (the checks before the first step advance no time)
         found = self.check(state, t, q)
+        if found is None and self._steps > self._max_steps:
+            found = ("diverged", f"took more than limits.max_steps = {self._max_steps} "
+                     f"integrator steps by t = {t:.4g} s (a stiff law, or state of the law's "
+                     "own that runs away?); raise limits.max_steps to go on")
         if self._tracker is not None and (found is None or found[0] == "converged"):
             found = self._check_tracker(root_context) or found
         if found is not None and found[0] == "diverged" and fault is not None:

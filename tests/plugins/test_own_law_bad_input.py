@@ -189,3 +189,14 @@ def test_what_a_law_prints_leaves_json_output_one_object(capsys):
     assert status == 0
     assert json.loads(out)["termination"] == "converged"
     assert "chatty law: computing a twist" in err
+
+
+def test_a_stiff_law_is_stopped_at_the_step_limit(capsys):
+    # An oscillator of its own at 1,000 rad/s: some 10⁵ steps over the horizon, were it let.
+    metrics = run_json(capsys, "--method", "support.bad_laws:Stiff", *ROTATION, "--set",
+                       "{limits: {max_steps: 3000}, stop_at_convergence: false}")
+    assert metrics["termination"] == "diverged"
+    assert metrics["termination_message"].startswith(
+        "took more than limits.max_steps = 3000 integrator steps by t = ")
+    assert metrics["integrator_steps"] == 3001  # the simulator's own count
+    assert metrics["simulated_time_s"] < 1.0

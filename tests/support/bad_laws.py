@@ -10,7 +10,7 @@ import sys
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_vs.control import PbvsController
 from drake_vs.geometry import DegenerateGeometryError
@@ -173,6 +173,19 @@ class ExitsNearTheGoal(PbvsController):
         if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
             sys.exit(3)
         return super().velocity(X_CO, X_CD)
+
+
+class Stiff(PbvsController):
+    """PBVS beside a state of its own that oscillates at 1,000 rad/s: the integrator's error
+    control takes tens of steps per period, about 10⁵ steps over the horizon."""
+
+    def __init__(self, *, X_OD: RigidTransform, gain: float) -> None:
+        super().__init__(X_OD=X_OD, gain=gain)
+        self.DeclareContinuousState(BasicVector([1.0, 0.0]), 1, 1, 0)  # x, ẋ: 1, 0
+
+    def DoCalcTimeDerivatives(self, context, derivatives) -> None:
+        x, v = context.get_continuous_state_vector().CopyToVector()
+        derivatives.get_mutable_vector().SetFromVector([v, -1e6 * x])
 
 
 class NonFiniteNearTheGoal(PbvsController):
