@@ -30,7 +30,7 @@ from drake_vs.estimation import (
 )
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.measurement import add_measurement, add_projection
-from drake_vs.port_fit import check_fit, connect, describe
+from drake_vs.port_fit import check_inputs, connect, describe, loop_signals
 from drake_vs.projection import CameraProjection
 from drake_vs.rendering.sphere_image import dot_diameters_px
 from drake_vs.rendering.tracker import DotTracker
@@ -178,22 +178,15 @@ def check_buildable(scenario: Scenario) -> None:
     """Raise ConfigError if a loop cannot be built for the scenario (the checks that
     ``make_diagram`` makes, without building it)."""
     controller = make_controller(scenario)
-    estimator, estimator_input = make_estimator(scenario, goal_image_px(scenario))
+    estimator = make_estimator(scenario, goal_image_px(scenario))[0]
     plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
                            estimator)
-    # What the loop's signals carry, as port_fit.describe says it, and their ports' fit.
-    points = len(scenario.target.points_O)
-    given = {"image_points": f"a vector of {2 * points}", "depths": f"a vector of {points}",
-             "X_WC": "a RigidTransform"}
+    given = loop_signals(len(scenario.target.points_O))
     if estimator is not None:
-        check_fit(estimator.GetInputPort(estimator_input), given[estimator_input],
-                  estimator_input, f"estimator {scenario.resolved_estimator()!r}")
+        check_inputs(estimator, given, f"estimator {scenario.resolved_estimator()!r}")
         estimate = plugins.estimate_of(estimator)
         given[estimate] = describe(estimator.GetOutputPort(estimate))
-    for i in range(controller.num_input_ports()):
-        port = controller.get_input_port(i)
-        if port.get_name() in given:
-            check_fit(port, given[port.get_name()], port.get_name(), f"law {scenario.method!r}")
+    check_inputs(controller, given, f"law {scenario.method!r}")
     if scenario.adaptive_gain is not None:
         check_adaptive_gain(controller, scenario.method)
     if scenario.arm is not None:

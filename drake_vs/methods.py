@@ -19,8 +19,12 @@ class MethodSpec:
 
 
 def law_names() -> list[str]:
-    """Every law by name: the built-in ones, then those installed packages offer."""
-    return list(METHODS) + [n for n in plugins.installed(plugins.LAW_GROUP) if n not in METHODS]
+    """Every law by name: the built-in ones, then those installed packages offer (one that
+    takes a built-in law's name is not used, with a warning)."""
+    installed = plugins.installed(plugins.LAW_GROUP)
+    for name in installed.keys() & METHODS.keys():
+        plugins.warn_shadowed(installed[name], plugins.LAW_GROUP)
+    return list(METHODS) + [name for name in installed if name not in METHODS]
 
 
 def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:

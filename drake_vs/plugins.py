@@ -47,28 +47,27 @@ class PluginWarning(UserWarning):
     """An installed law or estimator that is not used (its name is a built-in one's)."""
 
 
-def built_in_names(group: str) -> tuple[str, ...]:
-    """The names the package's own laws or estimators take: an installed one never replaces
-    them."""
-    if group == LAW_GROUP:
-        from drake_vs.methods import METHODS  # (methods imports this module)
+# The names the package's own estimators take: an installed one never replaces them (the
+# built-in laws' names are kept from installed ones by drake_vs.methods.law_names).
+BUILT_IN_ESTIMATOR_NAMES = ("auto", "none", *(name for names in BUILT_IN_ESTIMATORS.values()
+                                              for name in names))
 
-        return tuple(METHODS)
-    return ("auto", "none", *(name for names in BUILT_IN_ESTIMATORS.values()
-                              for name in names))
+
+def warn_shadowed(point: importlib.metadata.EntryPoint, group: str) -> None:
+    """Warn that an installed entry point is not used: its name is a built-in one's."""
+    warnings.warn(f"the installed {_what(group)} {point.name!r} (entry point {point.value}) "
+                  f"is not used: {point.name!r} names a built-in {_what(group)}; register it "
+                  "under another name", PluginWarning, stacklevel=3)
 
 
 @cache
 def installed(group: str) -> dict[str, importlib.metadata.EntryPoint]:
-    """The entry points of ``group`` that installed packages offer, by name; one whose name
-    is a built-in law's or estimator's is left out, with a warning."""
+    """The entry points of ``group`` that installed packages offer, by name; an estimator
+    whose name is a built-in one's is left out, with a warning."""
     points = {}
     for point in importlib.metadata.entry_points(group=group):
-        if point.name in built_in_names(group):
-            warnings.warn(f"the installed {_what(group)} {point.name!r} (entry point "
-                          f"{point.value}) is not used: {point.name!r} names a built-in "
-                          f"{_what(group)}; register it under another name", PluginWarning,
-                          stacklevel=2)
+        if group == ESTIMATOR_GROUP and point.name in BUILT_IN_ESTIMATOR_NAMES:
+            warn_shadowed(point, group)
             continue
         points[point.name] = point
     return points

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from drake_vs.errors import ConfigError
 
 if TYPE_CHECKING:
-    from pydrake.systems.framework import DiagramBuilder, InputPort, OutputPort
+    from pydrake.systems.framework import DiagramBuilder, InputPort, LeafSystem, OutputPort
 
 
 def describe(port: InputPort | OutputPort) -> str:
@@ -29,6 +29,22 @@ def check_fit(sink: InputPort, given: str, source_name: str, who: str) -> None:
     if wanted != given:
         raise ConfigError(f"{who}: its input {sink.get_name()!r} is {wanted}, but it is fed "
                           f"{given} ({source_name!r} of the loop)")
+
+
+def loop_signals(points: int) -> dict[str, str]:
+    """What the loop's camera signals carry, as ``describe`` says it, for a target of
+    ``points`` points: the estimators' and laws' inputs that the camera feeds."""
+    return {"image_points": f"a vector of {2 * points}", "depths": f"a vector of {points}",
+            "X_WC": "a RigidTransform"}
+
+
+def check_inputs(system: LeafSystem, given: dict[str, str], who: str) -> None:
+    """``check_fit`` for each input of ``system`` named in ``given`` (signal → what it
+    carries)."""
+    for i in range(system.num_input_ports()):
+        port = system.get_input_port(i)
+        if port.get_name() in given:
+            check_fit(port, given[port.get_name()], port.get_name(), who)
 
 
 def connect(builder: DiagramBuilder, source: OutputPort, sink: InputPort, who: str) -> None:

@@ -52,10 +52,12 @@ def installed_distribution(tmp_path, monkeypatch):
 
 
 def test_an_installed_plugin_cannot_take_a_built_in_name(installed_distribution):
+    from drake_vs.methods import law_names
+
     with pytest.warns(plugins.PluginWarning) as warned:
         estimators = plugins.installed(plugins.ESTIMATOR_GROUP)
-        laws = plugins.installed(plugins.LAW_GROUP)
-    assert "true" not in estimators and "pbvs" not in laws
+        laws = law_names()
+    assert "true" not in estimators and laws.count("pbvs") == 1
     messages = sorted(str(w.message) for w in warned)
     assert messages == [
         "the installed estimator 'true' (entry point shadowing:wrong_true_pose) is not used: "
