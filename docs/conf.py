@@ -40,5 +40,5 @@ nitpick_ignore_regex = [
     (r"py:.*", r"(Path|Any|Callable|Iterable|Iterator|Sequence|Mapping|NDArray|ndarray)"),
     # pydrake's types by their short names, where a module imports them for its annotations
     # only (it loads pydrake where it is used, so that the command line starts light).
-    (r"py:class", r"(LeafSystem|RigidTransform)"),
+    (r"py:class", r"(LeafSystem|RigidTransform|InputPort|OutputPort|DiagramBuilder)"),
 ]
