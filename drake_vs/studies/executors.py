@@ -14,6 +14,7 @@ import dataclasses as dc
 import os
 import signal
 import socket
+import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -156,6 +157,11 @@ def how_a_worker_ended(workers: list) -> str:
     """Why a pool broke, from its worker processes' exit codes: one ended by itself (a law's
     or estimator's own code called os._exit or sys.exit), or was killed by a signal (out of
     memory, or from outside). The pool ends the others with SIGTERM: that one says least."""
+    # A worker that has just closed its pipes may not have an exit status yet; the broken
+    # pool ends every worker, so wait (briefly) for all of them.
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and any(w.exitcode is None for w in workers):
+        time.sleep(0.01)
     codes = [worker.exitcode for worker in workers if worker.exitcode is not None]
     by_itself = [code for code in codes if code >= 0]
     if by_itself:
