@@ -118,13 +118,18 @@ def source_files(name: str, group: str) -> list[str]:
     if not is_external(name, group):
         return []
     try:
-        target = load(name, group)
-        while isinstance(target, functools.partial):  # the partial's function, not functools
-            target = target.func
-        path = inspect.getsourcefile(inspect.getmodule(target))
+        # A partial's function's module, not functools'.
+        path = inspect.getsourcefile(inspect.getmodule(_unwrapped(load(name, group))))
     except (ConfigError, TypeError):
         return []
     return [str(Path(path).resolve())] if path else []
+
+
+def _unwrapped(factory: object) -> object:
+    """What a (nested) ``functools.partial`` calls; anything else as it is."""
+    while isinstance(factory, functools.partial):
+        factory = factory.func
+    return factory
 
 
 def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSystem:
@@ -133,9 +138,7 @@ def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSyste
     called (``sys:exit``, ``os:abort``, ``builtins:breakpoint`` are named, not run)."""
     from pydrake.systems.framework import LeafSystem
 
-    inner = factory
-    while isinstance(inner, functools.partial):
-        inner = inner.func
+    inner = _unwrapped(factory)
     if inspect.isclass(inner) and not issubclass(inner, LeafSystem):
         raise ConfigError(f"{what} {name!r}: the class {inner.__name__} is not a LeafSystem; "
                           "it was not called")
