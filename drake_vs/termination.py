@@ -14,6 +14,7 @@ from drake_vs.camera import PinholeCamera
 from drake_vs.config import Scenario
 from drake_vs.diagram import X_WO, ServoLoop
 from drake_vs.geometry import DegenerateGeometryError, rotation_of_unit_quaternion
+from drake_vs.interrupts import raise_if_stop_requested
 from drake_vs.projection import pixels_and_depths
 from drake_vs.trial_stages import law_error
 
@@ -144,6 +145,7 @@ class Termination:
         return None
 
     def __call__(self, root_context) -> EventStatus:
+        raise_if_stop_requested()  # a Ctrl-C that the main thread received (a rendered run)
         context = self._kinematics.GetMyContextFromRoot(root_context)
         state = self._state_port.Eval(context)
         q = self._q_port.Eval(context) if self._q_port is not None else None
@@ -189,7 +191,9 @@ class Termination:
             return error.reason, f"{error} at t = {t:.4g} s"
         except np.linalg.LinAlgError as error:
             return "singular", f"linear algebra failed: {error} at t = {t:.4g} s"
-        except (Exception, SystemExit) as error:  # a law's own failure (or exit): stated
+        except (Exception, SystemExit, KeyboardInterrupt) as error:  # a law's own failure
+            if not self._trial_stages.law_raised(error):  # the user's Ctrl-C
+                raise
             return "law_error", f"{law_error(error)} at t = {t:.4g} s"
         if not np.all(np.isfinite(rate)):
             return "diverged", f"the law's command is not finite at t = {t:.4g} s"

@@ -22,6 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from drake_vs.geometry import DegenerateGeometryError
+from drake_vs.interrupts import ctrl_c_count, is_ctrl_c
 
 
 @dc.dataclass
@@ -48,11 +49,19 @@ class TrialStages:
     def __init__(self) -> None:
         self.fault: StageFault | None = None
         self._accepted: tuple[float, np.ndarray] | None = None
+        self.ctrl_c_mark = ctrl_c_count()
 
     def clear(self) -> None:
-        """Forget what the evaluations met, and the accepted state (a new run)."""
+        """Forget what the evaluations met, and the accepted state (a new run); a Ctrl-C
+        from now on is the user's (drake_vs.interrupts)."""
         self.fault = None
         self._accepted = None
+        self.ctrl_c_mark = ctrl_c_count()
+
+    def law_raised(self, error: BaseException) -> bool:
+        """Whether ``error``, caught from a law's calc, is the law's failure rather than the
+        user's Ctrl-C (which must go on to stop the program)."""
+        return not (isinstance(error, KeyboardInterrupt) and is_ctrl_c(self.ctrl_c_mark))
 
     def accept(self, time_s: float, state: np.ndarray) -> None:
         """A step ended at this accepted time and (continuous) state: forget the trials."""
@@ -79,8 +88,10 @@ class TrialStages:
             fault = StageFault(DegenerateGeometryError(
                 f"linear algebra failed: {error}", reason="singular"), context.get_time())
         # A law's own failure (one from outside the package, say); its sys.exit too, which
-        # would otherwise end the program without a word.
-        except (Exception, SystemExit) as error:
+        # would otherwise end the program without a word, and its own KeyboardInterrupt.
+        except (Exception, SystemExit, KeyboardInterrupt) as error:
+            if not self.law_raised(error):
+                raise
             fault = StageFault(law_error(error), context.get_time())
         if self._at_accepted_state(context):
             raise fault.error

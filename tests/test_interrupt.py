@@ -146,3 +146,38 @@ def test_an_error_without_an_interrupt_is_not_called_one(monkeypatch, capsys):
     monkeypatch.setitem(cli.COMMANDS, "laws", command)
     assert cli.main(["laws"]) == 2
     assert capsys.readouterr().err.splitlines() == ["drake-vs: error: no such file"]
+
+
+def interrupted_run(tmp_path, *settings: str, delay_s: float) -> subprocess.CompletedProcess:
+    """``drake-vs run`` of a law that takes ``delay_s`` per twist, given Ctrl-C once its
+    first twist is computed."""
+    started = tmp_path / "started"
+    environment = dict(os.environ, DRAKE_VS_TEST_STARTED=str(started),
+                       DRAKE_VS_TEST_DELAY_S=str(delay_s),
+                       PYTHONPATH=os.pathsep.join([str(ROOT / "tests"),
+                                                   os.environ.get("PYTHONPATH", "")]))
+    with sigint_as_in_a_terminal():
+        process = subprocess.Popen(
+            [sys.executable, "-m", "drake_vs.cli", "run", "--method", "support.bad_laws:Slow",
+             "--task", "optical-axis-rotation", "--amount", "90", *settings], cwd=ROOT,
+            env=environment, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 600  # a guard: the wait ends when the run is under way
+    while not started.exists():
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < deadline, "the run did not start"
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=600)
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+
+
+@pytest.mark.parametrize(("settings", "delay_s"), [
+    ((), 0.02), (("--set", "{sensor: {rendered: true}}"), 0.0)], ids=["projected", "rendered"])
+def test_ctrl_c_ends_a_run_with_one_line(tmp_path, settings, delay_s):
+    # A rendered run simulates in the rendering thread (most of its time in VTK's
+    # renders): the main thread stops it before the program ends, for an end while VTK
+    # renders there would abort (status 134).
+    ended = interrupted_run(tmp_path, *settings, delay_s=delay_s)
+    assert ended.returncode == 130, ended.stderr
+    assert ended.stderr.splitlines() == ["drake-vs: interrupted"]
+    assert ended.stdout == ""

@@ -2,9 +2,12 @@
 and run (docs/camera-realism.md#rendered-images)."""
 
 import queue
+import signal
 import threading
 from collections.abc import Callable
 from typing import Any
+
+from drake_vs.interrupts import clear_stop, request_stop
 
 
 class _RenderThread:
@@ -28,19 +31,41 @@ class _RenderThread:
                                                 daemon=True)
                 self._thread.start()
         done: queue.SimpleQueue = queue.SimpleQueue()
-        self._calls.put((function, done))
-        ok, value = done.get()
+        ended = threading.Event()
+        self._calls.put((function, done, ended))
+        try:
+            ok, value = done.get()
+        except KeyboardInterrupt:  # Ctrl-C: the call ends first (a run at its next step)
+            _wait_for_the_call(ended)
+            raise
         if not ok:
             raise value
         return value
 
     def _serve(self) -> None:
         while True:
-            function, done = self._calls.get()
+            function, done, ended = self._calls.get()
             try:
                 done.put((True, function()))
             except BaseException as error:  # handed to the caller, who raises it
                 done.put((False, error))
+            finally:
+                ended.set()
+
+
+def _wait_for_the_call(ended: threading.Event) -> None:
+    """Stop the call in the rendering thread and wait for it to end, further Ctrl-Cs
+    ignored: a program that ends while VTK renders in another thread aborts. (An event, not
+    the result queue: the Ctrl-C may have come just after the result was taken.)"""
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    request_stop()
+    try:
+        ended.wait()
+    finally:
+        clear_stop()
+        if main:
+            signal.signal(signal.SIGINT, previous)
 
 
 _RENDER_THREAD = _RenderThread()

@@ -1,0 +1,93 @@
+"""Ctrl-C during a run: told apart from a ``KeyboardInterrupt`` that a law raises, and
+passed on to a run in another thread.
+
+Python turns SIGINT into ``KeyboardInterrupt`` in the main thread only, wherever that thread
+is, often inside a law's calc. ``counting_ctrl_c`` counts the SIGINTs that arrive during a
+run (it wraps Python's default handler, which still raises), so ``is_ctrl_c`` can tell the
+user's Ctrl-C (re-raised: the command stops) from a law's own ``raise KeyboardInterrupt``
+(the law's failure: the run ends ``law_error``). In any other thread, and where SIGINT is
+ignored (a study's workers), no Ctrl-C can arrive, so every ``KeyboardInterrupt`` is a law's.
+
+A run in the rendering thread cannot receive Ctrl-C: the main thread, waiting for it, asks
+it to stop with ``request_stop``, and the run's monitor calls ``raise_if_stop_requested``
+at every step, so the run ends before the program does (a program that ends while VTK
+renders in another thread aborts). A study's watchdog stops a run in this process the same
+way (drake_vs.studies.watchdog.watching).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+from collections.abc import Iterator
+
+_received = 0  # SIGINTs received while counting_ctrl_c was active
+_counting = 0  # how many counting_ctrl_c are active (nested runs)
+_stop = threading.Event()
+_stop_error: list[BaseException] = []  # what raise_if_stop_requested raises (none: Ctrl-C)
+
+
+def _count_then_interrupt(signum, frame) -> None:
+    global _received
+    _received += 1
+    signal.default_int_handler(signum, frame)
+
+
+def _in_main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
+@contextlib.contextmanager
+def counting_ctrl_c() -> Iterator[None]:
+    """Count SIGINTs during the block (in the main thread, over Python's default handler;
+    a program's own handler is left alone)."""
+    global _counting
+    if not _in_main_thread() or signal.getsignal(signal.SIGINT) not in (
+            signal.default_int_handler, _count_then_interrupt):
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, _count_then_interrupt)
+    _counting += 1
+    try:
+        yield
+    finally:
+        _counting -= 1
+        signal.signal(signal.SIGINT, previous)
+
+
+def ctrl_c_count() -> int:
+    """The SIGINTs counted so far (compare two readings)."""
+    return _received
+
+
+def is_ctrl_c(since: int) -> bool:
+    """Whether a ``KeyboardInterrupt`` caught now is the user's Ctrl-C: one arrived since the
+    count was ``since``, or it cannot be told (a program's own SIGINT handler)."""
+    if not _in_main_thread():
+        return False
+    handler = signal.getsignal(signal.SIGINT)
+    if handler is _count_then_interrupt and _counting:
+        return _received > since
+    return handler is not signal.SIG_IGN
+
+
+def request_stop(error: BaseException | None = None) -> None:
+    """Ask the run under way, in whichever thread, to stop at its next step: it raises
+    ``error`` (None: KeyboardInterrupt, for a Ctrl-C that the main thread received)."""
+    _stop_error[:] = [error] if error is not None else []
+    _stop.set()
+
+
+def clear_stop() -> None:
+    """Forget a stop that was asked for (the call it was for has ended)."""
+    _stop.clear()
+    _stop_error.clear()
+
+
+def raise_if_stop_requested() -> None:
+    """Raise what ``request_stop`` was given, in a run that it asked to stop."""
+    if _stop.is_set():
+        if _stop_error:
+            raise _stop_error[0]
+        raise KeyboardInterrupt("the run was stopped by a Ctrl-C in the main thread")
