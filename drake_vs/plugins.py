@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
     from pydrake.systems.framework import LeafSystem
 
+from drake_vs import plugin_sources
 from drake_vs.errors import ConfigError
 
 LAW_GROUP = "drake_vs.laws"
@@ -84,11 +85,20 @@ def _what(group: str) -> str:
 
 @cache
 def load(name: str, group: str) -> object:
-    """The object that ``name`` (a path, or an installed short name) names.
+    """The object that ``name`` (a path, or an installed short name) names; its module's
+    source file is remembered as this process imported it (drake_vs.plugin_sources).
 
     Raises:
         ConfigError: one line naming the law or estimator and the problem.
     """
+    target = _find(name, group)
+    path = _source_file(target)
+    if path is not None:
+        plugin_sources.remember(path)
+    return target
+
+
+def _find(name: str, group: str) -> object:
     what = _what(group)
     if not is_path(name):
         try:
@@ -112,17 +122,37 @@ def load(name: str, group: str) -> object:
     return target
 
 
+def _source_file(target: object) -> str | None:
+    """The file of the module that defines ``target`` (a partial's function's module, not
+    functools'), if it has one."""
+    try:
+        path = inspect.getsourcefile(inspect.getmodule(_unwrapped(target)))
+    except TypeError:  # a built-in module, or no module
+        return None
+    return str(Path(path).resolve()) if path else None
+
+
 def source_files(name: str, group: str) -> list[str]:
     """The file of the module that defines an external law or estimator (a run's cache key
     covers its content); none for a built-in one."""
     if not is_external(name, group):
         return []
     try:
-        # A partial's function's module, not functools'.
-        path = inspect.getsourcefile(inspect.getmodule(_unwrapped(load(name, group))))
-    except (ConfigError, TypeError):
+        path = _source_file(load(name, group))
+    except ConfigError:
         return []
-    return [str(Path(path).resolve())] if path else []
+    return [path] if path else []
+
+
+def check_current(name: str, group: str) -> None:
+    """Raise ConfigError when the module of an external law or estimator was edited after
+    this process imported it: the old code would run, stored under the new file's key."""
+    for path in source_files(name, group):
+        if plugin_sources.changed_since_loaded(path):
+            raise ConfigError(
+                f"{_what(group)} {name!r}: {path} changed after this Python process imported "
+                "it, which would run the old code under the new file's cache key: run it in "
+                "a new process (restart the kernel; a study's Dask workers too)")
 
 
 def _unwrapped(factory: object) -> object:

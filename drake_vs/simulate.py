@@ -16,7 +16,7 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from drake_vs import metrics
+from drake_vs import metrics, plugins
 from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config import ConfigError, Scenario
 from drake_vs.config_key import config_key
@@ -24,6 +24,7 @@ from drake_vs.config_types import plain
 from drake_vs.dense_output import hermite, hermite_state
 from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
+from drake_vs.interrupts import counting_ctrl_c
 from drake_vs.kinematics import pose_state
 from drake_vs.projection import points_in_cameras, project_many
 from drake_vs.rendering.scene import in_render_thread
@@ -87,7 +88,8 @@ class ServoRunner:
         ApplySimulatorConfig(self._simulator_config, simulator)
         termination = Termination(loop, scenario)
         simulator.set_monitor(termination)
-        _advance(simulator, loop, start, termination, scenario)
+        with counting_ctrl_c():  # a law's own KeyboardInterrupt is its failure
+            _advance(simulator, loop, start, termination, scenario)
         wall_time_s = time.perf_counter() - wall_start
         integrator = simulator.get_integrator()
         return _result(scenario, loop, start, termination, simulator.get_context(),
@@ -123,6 +125,8 @@ def run(*, scenario: Scenario) -> RunResult:
         raise ConfigError(f"run needs a Scenario, got {type(scenario).__name__}")
     scenario.validate()
     scenario = plain(scenario)  # numpy scalars as Python numbers
+    plugins.check_current(scenario.method, plugins.LAW_GROUP)  # not edited since imported
+    plugins.check_current(scenario.estimator, plugins.ESTIMATOR_GROUP)
     return runner_for(scenario)._run(scenario)
 
 

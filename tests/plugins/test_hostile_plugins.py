@@ -2,6 +2,7 @@
 an installed estimator cannot replace a built-in one by taking its name, and a law made by a
 ``functools.partial`` is keyed by its own module's code."""
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -123,3 +124,97 @@ def test_a_law_named_with_markup_is_escaped_in_the_replay(tmp_path, monkeypatch)
     assert result.metrics.termination == "converged"
     assert name not in page
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+
+
+EDITED_LAW = textwrap.dedent('''
+    from drake_vs.control.pbvs import PbvsController
+
+    def law(*, X_OD, gain):
+        return PbvsController(X_OD=X_OD, gain={scale} * gain)
+''')
+
+
+def test_a_law_edited_after_its_import_is_refused_not_run_as_old_code(tmp_path, monkeypatch):
+    from drake_vs import ConfigError
+    from drake_vs.studies.executors import InProcess, run_specs
+    from drake_vs.studies.specs import RunSpec, setup_text
+
+    module = tmp_path / "edited_law.py"
+    module.write_text(EDITED_LAW.format(scale=1.0), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "edited_law", raising=False)
+    plugins.load.cache_clear()
+    specs = [RunSpec.make(setup_text(scenario_with()), method="edited_law:law",
+                          task="optical-axis-rotation", amount=90.0)]
+    first = run_specs(specs, results_dir=tmp_path / "study", executor=InProcess())
+    assert first.ran == 1 and first.records[0]["termination"] == "converged"
+    # Written again with the same bytes (a touch): nothing changed, the cached run is used.
+    module.write_text(EDITED_LAW.format(scale=1.0), encoding="utf-8")
+    assert run_specs(specs, results_dir=tmp_path / "study", executor=InProcess()).ran == 0
+    # Edited: this process would run its old import under the new file's key.
+    module.write_text(EDITED_LAW.format(scale=2.0), encoding="utf-8")
+    message = "edited_law.py changed after this Python process imported it"
+    with pytest.raises(ConfigError, match=message):
+        run_specs(specs, results_dir=tmp_path / "study", executor=InProcess())
+    with pytest.raises(ConfigError, match=message):
+        run(scenario=specs[0].scenario())
+    assert len(list((tmp_path / "study" / "cache").glob("*.json"))) == 1
+    plugins.load.cache_clear()
+    # A new process runs the edited code, under its own key.
+    probe = ("from drake_vs.simulate import run; from drake_vs.config import scenario_with; "
+             "print(run(scenario=scenario_with(method='edited_law:law', "
+             "task='optical-axis-rotation', amount=90.0)).metrics.time_to_convergence_s)")
+    edited = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, check=True,
+                            capture_output=True, text=True)
+    # PBVS's angle decays as e^(−λt): twice the gain, half the time to convergence.
+    assert float(edited.stdout) == pytest.approx(
+        first.records[0]["time_to_convergence_s"] / 2, rel=0.05)
+
+
+def test_a_law_named_with_markup_is_plain_text_in_a_report():
+    from drake_vs.presentation.style import law_cell, markdown_text
+
+    name = "<img src=x onerror=alert(1)>|**bold**"
+    assert law_cell(name) == r"&lt;img src=x onerror=alert(1)&gt;\|\*\*bold\*\*"
+    assert "<" not in markdown_text("<b>") and markdown_text("a\nb") == "a b"
+
+
+def test_a_dask_worker_that_imported_a_law_before_its_edit_refuses_to_run_it(tmp_path,
+                                                                            monkeypatch):
+    # A cluster of one's own outlives the edit: its worker still holds the old import, while
+    # this process (a restarted kernel, say) imports the edited file.
+    from drake_vs import ConfigError, plugin_sources
+    from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
+    from drake_vs.studies.executors import run_specs
+    from drake_vs.studies.specs import RunSpec, setup_text
+
+    module = tmp_path / "edited_for_dask.py"
+    module.write_text(EDITED_LAW.format(scale=1.0), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(
+        [str(tmp_path), os.environ.get("PYTHONPATH", "")]))  # the workers' path too
+    plugins.load.cache_clear()
+
+    def specs(amount: float) -> list:
+        return [RunSpec.make(setup_text(scenario_with()), method="edited_for_dask:law",
+                             task="optical-axis-rotation", amount=amount)]
+
+    client = connect(DaskConfig(workers=1))
+    try:
+        executor = DaskExecutor(client=client)
+        assert run_specs(specs(90.0), results_dir=tmp_path / "study", executor=executor).ran
+        module.write_text(EDITED_LAW.format(scale=2.0), encoding="utf-8")
+        # This process forgets its import, as a new one would not have it.
+        monkeypatch.delitem(sys.modules, "edited_for_dask")
+        plugins.load.cache_clear()
+        monkeypatch.delitem(plugin_sources._LOADED, str(module.resolve()))
+        with pytest.raises(ConfigError, match=r"on .*, process \d+: law 'edited_for_dask:law': "
+                           r".*edited_for_dask.py changed after this Python process imported "
+                           r"it") as error:
+            run_specs(specs(80.0), results_dir=tmp_path / "study", executor=executor)
+        assert "\n" not in str(error.value)
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()
+        plugins.load.cache_clear()

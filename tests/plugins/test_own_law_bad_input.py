@@ -137,6 +137,8 @@ def test_an_estimator_that_gives_what_the_law_does_not_read(capsys):
     ("RaisesNearTheGoal", "law_error",
      "the law raised KeyError: 'no twist this near the goal' at t = "),
     ("ExitsNearTheGoal", "law_error", "the law raised SystemExit: 3 at t = "),
+    ("InterruptsNearTheGoal", "law_error",
+     "the law raised KeyboardInterrupt: raised by the law at t = "),
     ("ClaimsConvergedNearTheGoal", "law_error",
      "a law stated the termination reason 'converged', which only the run itself states"),
 ])
@@ -200,3 +202,29 @@ def test_a_stiff_law_is_stopped_at_the_step_limit(capsys):
         "took more than limits.max_steps = 3000 integrator steps by t = ")
     assert metrics["integrator_steps"] == 3001  # the simulator's own count
     assert metrics["simulated_time_s"] < 1.0
+
+
+@pytest.mark.parametrize("where", ["in-process", "pool", "dask", "rendered"])
+def test_a_law_that_raises_keyboard_interrupt_is_its_failure_everywhere(tmp_path, where,
+                                                                        request):
+    # No Ctrl-C was pressed: the law's own KeyboardInterrupt ends its runs as law_error, in
+    # the main thread, in a pool's worker, in a Dask worker's thread and in the rendering
+    # thread alike.
+    from drake_vs.studies.executors import InProcess, run_specs
+    from drake_vs.studies.specs import RunSpec, setup_text
+
+    law = "support.bad_laws:InterruptsNearTheGoal"
+    rendered = {"sensor": {"rendered": True}} if where == "rendered" else {}
+    base = setup_text(scenario_with(**rendered))
+    specs = [RunSpec.make(base, method=law, task="optical-axis-rotation", amount=a)
+             for a in (80.0, 90.0)]
+    if where == "dask":
+        from drake_vs.studies.dask_cluster import DaskExecutor
+
+        executor = DaskExecutor(client=request.getfixturevalue("dask_client"))
+    else:
+        executor = ProcessPool(2) if where == "pool" else InProcess()
+    outcome = run_specs(specs, results_dir=tmp_path, executor=executor)
+    assert [r["termination"] for r in outcome.records] == ["law_error"] * 2
+    assert all(r["termination_message"].startswith(
+        "the law raised KeyboardInterrupt: raised by the law at t = ") for r in outcome.records)

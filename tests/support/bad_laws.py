@@ -6,6 +6,7 @@ import math
 import multiprocessing
 import os
 import sys
+import time
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -172,6 +173,29 @@ class ExitsNearTheGoal(PbvsController):
     def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
             sys.exit(3)
+        return super().velocity(X_CO, X_CD)
+
+
+class InterruptsNearTheGoal(PbvsController):
+    """PBVS, which raises ``KeyboardInterrupt`` itself (no Ctrl-C was pressed) within
+    FAILS_BELOW_RAD of the goal's rotation."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        if _rotation_angle(X_CD) < FAILS_BELOW_RAD:
+            raise KeyboardInterrupt("raised by the law")
+        return super().velocity(X_CO, X_CD)
+
+
+class Slow(PbvsController):
+    """PBVS that takes ``DRAKE_VS_TEST_DELAY_S`` (default 20 ms) per twist and, at its
+    first, makes the file that ``DRAKE_VS_TEST_STARTED`` names: a run to interrupt once it
+    is under way."""
+
+    def velocity(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
+        started = os.environ.get("DRAKE_VS_TEST_STARTED")
+        if started and not os.path.exists(started):
+            open(started, "w").close()
+        time.sleep(float(os.environ.get("DRAKE_VS_TEST_DELAY_S", "0.02")))
         return super().velocity(X_CO, X_CD)
 
 
