@@ -25,17 +25,22 @@ from typing import Protocol
 import numpy as np
 from tqdm import tqdm
 
+from drake_vs import plugins
 from drake_vs.diagram import check_buildable
 from drake_vs.errors import ConfigError
+from drake_vs.files import check_writable_folder
 from drake_vs.simulate import run
+from drake_vs.studies.cache_tag import check_not_in_a_cache
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import RunStore, code_fingerprint, run_key
 from drake_vs.studies.watchdog import (
     StallPolicy,
+    StudyStalledError,
     StudyStoppedError,
     Watchdog,
     die_with_parent,
     sigint_ignored,
+    watching,
 )
 
 # A finished job: its key, its summary record and its trajectories (None when not kept).
@@ -60,6 +65,8 @@ def run_batch(jobs: list[Job]) -> list[Result]:
     for job in jobs:
         try:
             result = run(scenario=job.spec.scenario())
+        except StudyStalledError:  # this process's own watchdog stopped the run
+            raise
         except ConfigError as error:  # e.g. a law from outside the package not importable here
             raise ConfigError(f"on {socket.gethostname()}, process {os.getpid()}: "
                               f"{error}") from None
@@ -91,14 +98,23 @@ class Executor(Protocol):
 
 @dc.dataclass
 class InProcess:
-    """Every run in this process, one after the other."""
+    """Every run in this process, one after the other, watched from a thread: a run that
+    takes too long is warned of, and stopped at ``stall.stop_s``."""
+
+    stall: StallPolicy = dc.field(default_factory=StallPolicy)
 
     def batch_size(self, jobs: int) -> int:
         return 1
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
-        for batch in work:
-            on_batch(run_batch(batch))
+        watchdog = Watchdog(self.stall, diagnose=lambda: (
+            "the runs go on in this process (one worker): a run may be very slow, or stuck "
+            "in a law's code; Ctrl-C stops the study"))
+        with watching(watchdog):
+            for batch in work:
+                results = run_batch(batch)
+                watchdog.finished()
+                on_batch(results)
 
 
 @dc.dataclass
@@ -125,7 +141,7 @@ class ProcessPool:
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
         if self.processes() == 1:
-            InProcess().run(work, on_batch)
+            InProcess(self.stall).run(work, on_batch)
             return
         pool = ProcessPoolExecutor(max_workers=self.processes(), mp_context=get_context("spawn"),
                                    initializer=die_with_parent, initargs=(os.getpid(),))
@@ -232,8 +248,11 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         on_result: called with the number of runs stored so far, after each one.
 
     Raises:
-        ConfigError: when a loop is invalid or cannot be built (nothing runs).
+        ConfigError: when a loop is invalid or cannot be built, or the cache cannot be
+            written (nothing runs); OutputPathError (a ConfigError) when a record cannot be
+            written (a full disk: the runs stored before it are kept).
     """
+    check_not_in_a_cache(results_dir, "the results folder")
     store = RunStore(Path(results_dir) / "cache")
     store.clean()
     fingerprint = code_fingerprint()
@@ -250,6 +269,10 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         scenario = group[0].spec.scenario()
         scenario.validate()
         check_buildable(scenario)
+        plugins.check_current(scenario.method, plugins.LAW_GROUP)
+        plugins.check_current(scenario.estimator, plugins.ESTIMATOR_GROUP)
+    if missing:  # a read-only cache is named now, not after the first batch
+        check_writable_folder(store.folder)
     stored = 0
     with tqdm(total=len(jobs), initial=len(jobs) - len(missing), desc=label, unit="run",
               disable=None, dynamic_ncols=True) as progress:

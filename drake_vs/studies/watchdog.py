@@ -117,6 +117,34 @@ class Watchdog:
                       f"{seconds(waited)} ({so_far}); {self.diagnose()}")
 
 
+@contextlib.contextmanager
+def watching(watchdog: Watchdog) -> Iterator[None]:
+    """Check ``watchdog`` from a thread of its own while the block runs the batches in this
+    thread (which calls ``watchdog.finished``): its warnings come while a run goes on, and
+    its stop ends the run under way at its next step (drake_vs.interrupts.request_stop), as
+    a StudyStalledError."""
+    from drake_vs.interrupts import clear_stop, request_stop
+
+    ended = threading.Event()
+
+    def watch() -> None:
+        while not ended.wait(watchdog.timeout()):
+            try:
+                watchdog.check()
+            except StudyStalledError as error:
+                request_stop(error)
+                return
+
+    thread = threading.Thread(target=watch, name="drake_vs_watchdog", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        ended.set()
+        thread.join()
+        clear_stop()
+
+
 def die_with_parent(parent: int) -> None:
     """A worker process's initializer: end when ``parent`` ends (Linux), ignore Ctrl-C (the
     study ends its workers itself)."""

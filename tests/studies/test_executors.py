@@ -2,6 +2,7 @@
 keys and records, as a run made directly; jobs are batched by what they share."""
 
 import os
+import re
 import signal
 
 import numpy as np
@@ -169,3 +170,31 @@ def test_a_law_that_ends_its_worker_is_named_so(tmp_path):
         "a worker process ended by itself with status 7 while running (a law's or "
         "estimator's own code called os._exit or sys.exit?); the runs stored so far are kept "
         "and a new start resumes")
+
+
+@pytest.mark.parametrize("rendered", [False, True], ids=["projected", "rendered"])
+def test_runs_in_this_process_are_watched_warned_of_and_stopped(tmp_path, monkeypatch,
+                                                                capsys, rendered):
+    # A law that takes 50 ms per twist over a 60 s horizon: minutes for the first run, far
+    # beyond the stop time, however fast the machine. The watchdog's thread warns while the
+    # run goes on, and its stop ends the run at its next step (the rendered one in the
+    # rendering thread), as one error.
+    from drake_vs.studies.watchdog import StallPolicy, StudyStalledError
+
+    monkeypatch.setenv("DRAKE_VS_TEST_DELAY_S", "0.05")
+    base = setup_text(scenario_with(horizon_s=60.0, stop_at_convergence=False,
+                                    sensor={"rendered": rendered}))
+    specs = [RunSpec.make(base, method="support.bad_laws:Slow", task="general-motion",
+                          amount=a) for a in (10.0, 20.0)]
+    executor = ProcessPool(workers=1, stall=StallPolicy(warn_s=0.2, factor=1.0, stop_s=1.0))
+    with pytest.raises(StudyStalledError, match=r"no batch of runs finished in \d+ s \(the "
+                       r"stop time\): the runs go on in this process \(one worker\)"):
+        run_specs(specs, results_dir=tmp_path, executor=executor)
+    assert re.search(r"drake-vs: warning: no batch of runs has finished for \d+ s \(none has "
+                     r"finished yet\); the runs go on in this process", capsys.readouterr().err)
+    assert not list((tmp_path / "cache").glob("*.json"))
+    # The stop is forgotten: the next study in this process runs.
+    monkeypatch.setenv("DRAKE_VS_TEST_DELAY_S", "0")
+    quick = [RunSpec.make(setup_text(scenario_with()), method="support.bad_laws:Slow",
+                          task="general-motion", amount=10.0)]
+    assert run_specs(quick, results_dir=tmp_path, executor=InProcess()).ran == 1
