@@ -77,6 +77,23 @@ def _destination(path: Path, create_parents: bool, follow_links: bool = True
     return target, None if mode is None else stat.S_IMODE(mode)
 
 
+def check_writable_folder(folder: Path) -> None:
+    """Raise OutputPathError unless a file can be made in ``folder`` (made if missing):
+    checked by making and removing an empty temporary file, so a read-only folder is named
+    before any work is done (a full disk can only show when a result is written).
+    """
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        descriptor, probe = tempfile.mkstemp(
+            dir=folder, prefix=f".probe~{host_name()}~{os.getpid()}~")
+    except OSError as error:
+        raise OutputPathError(f"cannot write results to the folder {folder}: "
+                              f"{error.strerror or error}") from None
+    os.close(descriptor)
+    Path(probe).unlink(missing_ok=True)
+
+
 def check_output_path(path: Path) -> Path:
     """The file that writing ``path`` would replace, checked before any work is done.
 
@@ -104,20 +121,25 @@ def write_bytes_atomically(path: Path, data: bytes, *, create_parents: bool = Tr
         The file written (``path``'s target when it is a symlink).
 
     Raises:
-        OutputPathError: for a device, FIFO, socket or folder at ``path``, or a missing
-            folder (with ``create_parents=False``).
-        OSError: when writing fails (a full disk); no temporary file is left.
+        OutputPathError: for a device, FIFO, socket or folder at ``path``, a missing
+            folder (with ``create_parents=False``), or a write that fails (a read-only
+            folder, a full disk), naming ``path``; no temporary file is left.
     """
     target, mode = _destination(Path(path), create_parents, follow_links)
     prefix = f".{target.name[:100]}~{host_name()}~{os.getpid()}~"
-    descriptor, temporary = tempfile.mkstemp(dir=target.parent, prefix=prefix)
+    temporary = None
     try:
+        descriptor, temporary = tempfile.mkstemp(dir=target.parent, prefix=prefix)
         with os.fdopen(descriptor, "wb") as stream:
             stream.write(data)
         os.chmod(temporary, 0o644 if mode is None else mode)  # mkstemp makes it private
         os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
+    except BaseException as error:
+        if temporary is not None:
+            Path(temporary).unlink(missing_ok=True)
+        if isinstance(error, OSError) and not isinstance(error, OutputPathError):
+            raise OutputPathError(f"cannot write results to {path}: "
+                                  f"{error.strerror or error}") from None
         raise
     return target
 

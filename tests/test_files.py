@@ -126,9 +126,11 @@ def test_the_error_is_a_config_error():
     assert issubclass(OutputPathError, ConfigError)
 
 
-@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"),
-                                     KeyboardInterrupt()])
-def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch, failure):
+@pytest.mark.parametrize(("failure", "raised"), [
+    (OSError(28, "No space left on device"), OutputPathError),  # naming the file, no temporary
+    (KeyboardInterrupt(), KeyboardInterrupt)])
+def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypatch, failure,
+                                                             raised):
     path = tmp_path / "runs.csv"
     path.write_text("old")
     seen = []
@@ -138,8 +140,10 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path, monkeypat
         raise failure
 
     monkeypatch.setattr(files.os, "replace", replace)
-    with pytest.raises(type(failure)):
+    with pytest.raises(raised) as error:
         write_text_atomically(path, "new")
+    if raised is OutputPathError:
+        assert str(error.value) == f"cannot write results to {path}: No space left on device"
     assert path.read_text() == "old"
     assert names(tmp_path) == ["runs.csv"]
     # The temporary file was named for its writer, so a cleaner sees it is live.

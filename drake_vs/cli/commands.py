@@ -33,6 +33,13 @@ def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
     return scenario
 
 
+def _check_out(path) -> None:
+    """Refuse an output folder inside a run store (drake_vs.studies.cache_tag)."""
+    from drake_vs.studies.cache_tag import check_not_in_a_cache
+
+    check_not_in_a_cache(path)
+
+
 def _methods(args: argparse.Namespace) -> list[str]:
     return [name for entry in args.method for name in entry.split(",") if name]
 
@@ -48,6 +55,7 @@ def plot_command(args: argparse.Namespace) -> int:
         raise ConfigError("plot takes one --method")
     check_view_times(args.view_times)
     scenario = _scenario(args, methods[0])
+    _check_out(args.out)
     if args.out.exists() and not args.out.is_dir():
         raise ConfigError(f"--out {args.out} is not a folder")
     args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
@@ -68,6 +76,7 @@ def replay_command(args: argparse.Namespace) -> int:
         raise ConfigError("replay needs at least one law (--method)")
     scenarios = [_scenario(args, method) for method in methods]
     check_output_path(args.html)  # fail before simulating
+    _check_out(args.html.parent)
     path = write_replay(args.html, [run(scenario=s) for s in scenarios])
     print(path)
     return 0
@@ -105,6 +114,7 @@ def diagrams_command(args: argparse.Namespace) -> int:
     """``drake-vs diagrams``: each loop's diagram as SVG (``--check``: exit 1 if stale)."""
     from drake_vs.presentation.render import stale_method_diagrams, write_method_diagrams
 
+    _check_out(args.out)
     if args.check:
         stale = stale_method_diagrams(args.out)
         for method in stale:
@@ -134,6 +144,7 @@ def showcase_command(args: argparse.Namespace) -> int:
     from drake_vs.presentation.render import write_method_diagrams
     from drake_vs.simulate import run
 
+    _check_out(args.out)
     columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",
                "max_camera_rotation_deg", "max_path_deviation_m", "termination")
     print(f"{'task':26s} {'amount':>7s} {'method':14s} " + " ".join(f"{c:>24s}" for c in columns))
@@ -162,6 +173,7 @@ def reproduce_command(args: argparse.Namespace) -> int:
     """``drake-vs reproduce``: the benchmark's table, the paper's figures, REPORT.md."""
     from drake_vs.presentation.reproduce import reproduce
 
+    _check_out(args.out)
     outputs = reproduce(_study(args), args.out)
     print(f"table:  {outputs.table} ({len(outputs.results.rows)} runs, "
           f"{outputs.results.ran} simulated now)")
@@ -178,6 +190,7 @@ def experiment_command(args: argparse.Namespace) -> int:
                           + ", ".join(EXPERIMENTS))
     from drake_vs.presentation.reproduce import experiment
 
+    _check_out(args.out)
     for path in experiment(_study(args), args.name, args.out):
         print(f"figure: {path}")
     return 0
@@ -188,6 +201,7 @@ def study_command(args: argparse.Namespace) -> int:
     from drake_vs.presentation.study_reports import run_studies
     from drake_vs.studies.study_file import load_study_file
 
+    _check_out(args.out)
     study = load_study_file(filename=args.config, data=args.overrides)
     if args.scheduler is not None:
         study.dask.scheduler = args.scheduler

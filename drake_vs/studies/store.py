@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_vs.files import remove_dead_temporaries, write_bytes_atomically
+from drake_vs.files import OutputPathError, remove_dead_temporaries, write_bytes_atomically
+from drake_vs.studies.cache_tag import tag_folder
 from drake_vs.studies.specs import RunSpec
 
 # What only presents results or takes commands: editing it does not invalidate cached runs.
@@ -176,7 +177,11 @@ class RunStore:
 
     def __init__(self, folder: Path) -> None:
         self.folder = Path(folder)
-        self.folder.mkdir(parents=True, exist_ok=True)
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise OutputPathError(f"cannot make the run store's folder {self.folder}: "
+                                  f"{error.strerror or error}") from None
         self._warned_old_format = False
 
     def clean(self) -> int:
@@ -264,6 +269,7 @@ class RunStore:
         if data is not None:
             write_bytes_atomically(self.trajectory_path(key), data, follow_links=False)
         write_bytes_atomically(self.record_path(key), text.encode("utf-8"), follow_links=False)
+        tag_folder(self.folder)  # (a stat once it is there)
 
     def _required(self, key: str) -> dict:
         body = self._verified(key)

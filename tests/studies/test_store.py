@@ -110,7 +110,7 @@ def test_records_and_trajectories_round_trip(tmp_path):
     for name, values in arrays.items():
         np.testing.assert_array_equal(loaded[name], values)
     assert sorted(p.name for p in (tmp_path / "cache").iterdir()) == [
-        "k1.json", "k2.json", "k2.npz"]
+        "CACHEDIR.TAG", "k1.json", "k2.json", "k2.npz"]  # tagged with the first record
 
 
 def test_clean_removes_only_the_leftovers_of_killed_writes(tmp_path):
@@ -132,7 +132,7 @@ def test_clean_removes_only_the_leftovers_of_killed_writes(tmp_path):
     assert store.clean() == 3
     assert sorted(p.name for p in cache.iterdir()) == sorted([
         f".k7.json~{host_name()}~{os.getpid()}~xyz", ".k6.json.abcd1234", ".nfs000001",
-        "k1.json"])
+        "CACHEDIR.TAG", "k1.json"])
     assert not store.has("k2")
     with pytest.raises(ValueError):
         store.write("k4", {"time_to_convergence_s": float("nan")})  # NaN is not JSON
