@@ -265,9 +265,16 @@ def scenario_with(base: Scenario | None = None, **overrides: Any) -> Scenario:
         raise ConfigError(
             f"unknown setting(s) {', '.join(unknown)}; valid: {', '.join(sorted(fields))}"
         )
-    nested = {key: value for key, value in overrides.items() if isinstance(value, dict)}
+    nested = {key: plain(value) for key, value in overrides.items() if isinstance(value, dict)}
     direct = {key: value for key, value in overrides.items() if key not in nested}
     scenario = plain(dc.replace(scenario, **direct))
     if nested:
-        scenario = load_scenario(data=yaml_dump(nested), defaults=scenario)
+        try:
+            text = yaml_dump(nested)
+        except Exception as error:  # PyYAML's RepresenterError: an object, a set ...
+            detail = next((str(arg) for arg in error.args if isinstance(arg, str)),
+                          type(error).__name__)
+            raise ConfigError(f"a setting in {', '.join(sorted(nested))} is not a YAML "
+                              f"value: {detail}") from None
+        scenario = load_scenario(data=text, defaults=scenario)
     return scenario

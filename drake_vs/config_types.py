@@ -108,8 +108,8 @@ def fixed_pose(transform: Transform, name: str) -> RigidTransform:
 
 
 def plain(config: Any) -> Any:
-    """A dataclass configuration with numpy scalars made Python numbers: ``config`` itself
-    when it holds none, else a copy."""
+    """A dataclass configuration (or a dict of settings) with numpy scalars made Python
+    numbers: ``config`` itself when it holds none, else a copy."""
     if dc.is_dataclass(config) and not isinstance(config, type):
         changed = {}
         for field in dc.fields(config):
@@ -129,5 +129,9 @@ def plain(config: Any) -> Any:
         values = [plain(v) for v in config]
         unchanged = all(a is b for a, b in zip(values, config, strict=True))
         return config if unchanged else values
+    if isinstance(config, dict):
+        items = {key: plain(value) for key, value in config.items()}
+        unchanged = all(items[key] is value for key, value in config.items())
+        return config if unchanged else items
     return config
 

@@ -6,6 +6,7 @@ import typing
 from collections.abc import Iterable
 from pathlib import Path
 
+import yaml
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
 from drake_vs.errors import ConfigError
@@ -38,9 +39,13 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
                 raise ConfigError(f"no such {what} file: {filename}")
             if not Path(filename).is_file():
                 raise ConfigError(f"the {what} file {filename} is not a regular file")
-            result = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
+            check_unique_keys(Path(filename).read_text(encoding="utf-8"),
+                              f"the {what} file {filename}")
+            loaded = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
+            result = with_paths_from(loaded, result, Path(filename).parent)
         for text in texts:
             if text.strip():  # an empty text changes nothing
+                check_unique_keys(text, what)
                 result = yaml_load_typed(schema=schema, data=text, defaults=result)
     except ConfigError:
         raise
@@ -59,6 +64,57 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             first_line = f"{field}: {first_line}"
         raise ConfigError(f"{what}: {first_line}") from None
     return result
+
+
+def check_unique_keys(text: str, where: str) -> None:
+    """Raise ConfigError for a key written twice in one YAML mapping of ``text``.
+
+    YAML 1.2 requires a mapping's keys to be unique; PyYAML and Drake's loader both keep the
+    last value silently. The check composes the node tree (no object is constructed); text
+    that does not parse is left to the loader, whose message names the fault.
+    """
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError:
+        return
+    pending = [root] if root is not None else []
+    while pending:
+        node = pending.pop()
+        if isinstance(node, yaml.SequenceNode):
+            pending.extend(node.value)
+        elif isinstance(node, yaml.MappingNode):
+            seen: dict[str, int] = {}
+            for key, value in node.value:
+                if isinstance(key, yaml.ScalarNode):
+                    line = key.start_mark.line + 1
+                    if key.value in seen:
+                        raise ConfigError(f"{where}: the key {key.value!r} is written twice "
+                                          f"in one mapping (lines {seen[key.value]} and "
+                                          f"{line}); keep one")
+                    seen[key.value] = line
+                pending.append(value)
+
+
+def with_paths_from(loaded, before, folder: Path):
+    """``loaded`` with each relative file path a file layer set (a ``*_file`` field that
+    differs from ``before``; None: no earlier value) taken relative to ``folder``, the
+    file's own folder, as a configuration file's paths are read (a path given on the
+    command line stays relative to the working folder)."""
+    if not dc.is_dataclass(loaded):
+        return loaded
+    changed = {}
+    for field in dc.fields(loaded):
+        if not field.init:
+            continue
+        value = getattr(loaded, field.name)
+        old = getattr(before, field.name, None) if before is not None else None
+        if (field.name.endswith("_file") and isinstance(value, str) and value != old
+                and value and not Path(value).is_absolute()):
+            changed[field.name] = str(folder / value)
+        elif dc.is_dataclass(value) and (new := with_paths_from(
+                value, old if dc.is_dataclass(old) else None, folder)) is not value:
+            changed[field.name] = new
+    return dc.replace(loaded, **changed) if changed else loaded
 
 
 def _failing_field(schema, defaults, filename, texts) -> str | None:

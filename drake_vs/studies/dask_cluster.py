@@ -70,14 +70,19 @@ def check_address(address: object) -> None:
         raise ConfigError(bad)
 
 
+# The longest wait a study's settings may ask for (asyncio's timers overflow near 9e9 s).
+MAX_WAIT_S = 7 * 24 * 3600.0
+
+
 def check_seconds(name: str, value: object, *, optional: bool = False) -> None:
-    """Raise ConfigError unless ``value`` is a finite number of seconds > 0 (or None)."""
+    """Raise ConfigError unless ``value`` is a number of seconds in (0, MAX_WAIT_S] (or None)."""
     if value is None and optional:
         return
     if isinstance(value, bool) or not isinstance(value, int | float) or not (
-            math.isfinite(value) and value > 0):
-        raise ConfigError(f"dask.{name} must be a finite number of seconds > 0"
-                          + (" or null" if optional else "") + f", got {value!r}")
+            math.isfinite(value) and 0 < value <= MAX_WAIT_S):
+        raise ConfigError(f"dask.{name} must be a number of seconds > 0 and at most "
+                          f"{MAX_WAIT_S:g} (a week)" + (" or null" if optional else "")
+                          + f", got {value!r}")
 
 
 # The most LocalCluster worker processes a study may start on this machine.

@@ -122,7 +122,8 @@ def test_a_scheduler_address_that_is_not_one(address):
 
 @pytest.mark.parametrize(("field", "text"), [
     ("connect_timeout_s", ".inf"), ("connect_timeout_s", ".nan"), ("connect_timeout_s", "0"),
-    ("connect_timeout_s", "true"), ("stall_warning_s", ".inf"), ("stall_stop_s", "-1"),
+    ("connect_timeout_s", "true"), ("connect_timeout_s", "1e12"), ("stall_warning_s", ".inf"),
+    ("stall_warning_s", "604801"), ("stall_stop_s", "-1"), ("stall_stop_s", "1e300"),
     ("workers", "true"), ("workers", "-1"), ("batch_size", "2.5"), ("batch_size", "0"),
     ("batch_size", "false")])
 def test_a_dask_field_that_is_not_a_number_of_its_kind(field, text):
