@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Patch
 
-from drake_vs.presentation.style import law_colour, law_name, save_figure
+from drake_vs.presentation.style import law_cell, law_colour, law_label, save_figure
 from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 
 # The arm study's two sets of starts: (set, its label, the hatch of its bars).
@@ -36,7 +36,7 @@ def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:
         fractions.bar(x + offset, np.nan_to_num(values), width, yerr=[low, high], capsize=3,
                       label=label, hatch=hatch, color=[law_colour(m) for m in methods],
                       edgecolor="black", linewidth=0.5)
-    fractions.set_xticks(x, [law_name(m) for m in methods], rotation=30, ha="right",
+    fractions.set_xticks(x, [law_label(m) for m in methods], rotation=30, ha="right",
                          fontsize=8)
     fractions.set_ylabel("runs that reached a joint limit")
     fractions.set_ylim(0, 1)
@@ -47,7 +47,7 @@ def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:
     data = [[r["min_joint_limit_margin"] for r in rows if r["method"] == m
              and r["min_joint_limit_margin"] is not None] for m in methods]
     margins.boxplot([d if d else [np.nan] for d in data], showfliers=False)
-    margins.set_xticks(x + 1, [law_name(m) for m in methods], rotation=30, ha="right",
+    margins.set_xticks(x + 1, [law_label(m) for m in methods], rotation=30, ha="right",
                        fontsize=8)
     margins.axhline(0.0, color="black", linewidth=0.8)
     margins.set_ylabel("smallest joint-limit margin (fraction of range)")
@@ -61,7 +61,7 @@ def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:
         if heights.any():
             joints.bar(x, heights, bottom=bottom, label=f"joint {joint}")
             bottom += heights
-    joints.set_xticks(x, [law_name(m) for m in methods], rotation=30, ha="right",
+    joints.set_xticks(x, [law_label(m) for m in methods], rotation=30, ha="right",
                       fontsize=8)
     joints.set_ylabel("runs")
     joints.set_title("the joint whose limit was reached", fontsize=10)
@@ -91,8 +91,8 @@ def claim_verdict(rows: list[dict], methods: list[str]) -> tuple[str, str, str]:
     complex_path = [by_law[m] for m in COMPLEX_PATH_LAWS if m in by_law and by_law[m].reachable]
     if not shortest.reachable or not complex_path:
         return "no reachable start to compare on", "—", ""
-    measured = f"{law_name(SHORTEST_PATH_LAW)} {shortest.fraction:.0%} of reachable runs; " + (
-        "; ".join(f"{law_name(o.method)} {o.fraction:.0%}" for o in complex_path))
+    measured = f"{law_cell(SHORTEST_PATH_LAW)} {shortest.fraction:.0%} of reachable runs; " + (
+        "; ".join(f"{law_cell(o.method)} {o.fraction:.0%}" for o in complex_path))
     avoids_mostly = shortest.fraction < 0.5
     fewer_than_complex = all(shortest.interval[1] < o.interval[0] for o in complex_path)
     why = []
@@ -149,7 +149,7 @@ def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figur
                   else f"{summary.median_min_margin:.3f}")
         joints = ", ".join(f"{j}: {n}" for j, n in summary.limiting_joints.items()) or "—"
         lines.append(
-            f"| {law_name(method)} | {_percent(sweeps[method])} | "
+            f"| {law_cell(method)} | {_percent(sweeps[method])} | "
             f"{_percent(randoms[method])} | {summary.converged}/{summary.reachable} | "
             f"{summary.runs - summary.reachable} | {margin} | {median_path} | {joints} |")
     lines += ["", f"![joint limits](figures/{figure})", ""]

@@ -7,7 +7,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs.errors import ConfigError
 from drake_vs.presentation.replay_view import sample_at
-from drake_vs.presentation.style import law_name
+from drake_vs.presentation.style import law_label
 from drake_vs.rendering.scene import TargetView
 from drake_vs.simulate import RunResult
 
@@ -66,6 +66,6 @@ def camera_views(result: RunResult, times: list[float] | None = None):
         axis.set_xlabel("u (px)")
         axis.set_ylabel("v (px)")
     axes[0][0].legend(fontsize=7, loc="lower left")
-    figure.suptitle(f"{law_name(scenario.method)}, {scenario.task} {scenario.amount:g}: "
+    figure.suptitle(f"{law_label(scenario.method)}, {scenario.task} {scenario.amount:g}: "
                     f"the rendered camera's view ({result.metrics.termination})", fontsize=10)
     return figure

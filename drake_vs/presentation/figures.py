@@ -6,7 +6,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs.camera import PinholeCamera
-from drake_vs.presentation.style import law_colour, law_marker, law_name, save_figure
+from drake_vs.presentation.style import law_colour, law_label, law_marker, save_figure
 from drake_vs.tasks import TASKS
 
 # The paper's figure number of each task, and the metrics it plots.
@@ -50,7 +50,7 @@ def task_figure(rows: list[dict], task: str, methods: list[str], stem: Path) -> 
             color = law_colour(method)
             amounts, values = series(rows, task, method, column)
             axis.plot(amounts, values, marker=law_marker(method), markersize=3.5, color=color,
-                      label=law_name(method))
+                      label=law_label(method))
             if column == "time_to_convergence_s":
                 never = amounts[np.isnan(values)]
                 axis.plot(never, np.zeros_like(never), linestyle="none", marker="x",
@@ -85,7 +85,7 @@ def trajectory_figure(trajectories: dict[str, dict[str, np.ndarray]], methods: l
         axis.set_xlim(low, high)
         axis.set_ylim(high, low)  # image v grows downward
         axis.set_aspect("equal")
-        axis.set_title(law_name(method), fontsize=9)
+        axis.set_title(law_label(method), fontsize=9)
         axis.set_xlabel("u (px)")
         axis.set_ylabel("v (px)")
     axes[0][0].legend(fontsize=7, loc="upper right")

@@ -5,7 +5,7 @@ import matplotlib.pyplot as plt
 
 from drake_vs.config import scenario_with
 from drake_vs.presentation.plots import feature_tracks
-from drake_vs.presentation.style import law_name
+from drake_vs.presentation.style import law_label
 from drake_vs.simulate import RunResult, run
 
 # A representative amount per task (degrees or metres): large enough that the laws differ.
@@ -41,7 +41,7 @@ def gallery_figure(results: list[RunResult]):
         feature_tracks(result, axis)
         s = result.scenario
         axis.set_title(f"{s.task} {s.amount:g}\n{result.metrics.termination}", fontsize=8)
-    figure.suptitle(law_name(results[0].scenario.method), fontsize=10)
+    figure.suptitle(law_label(results[0].scenario.method), fontsize=10)
     return figure
 
 

@@ -13,7 +13,7 @@ from drake_vs.geometry import (
     rotations_from_quaternions,
     stacked_interaction_matrix,
 )
-from drake_vs.presentation.style import law_name, save_figure
+from drake_vs.presentation.style import law_label, save_figure
 from drake_vs.projection import points_in_cameras
 from drake_vs.simulate import RunResult
 
@@ -23,7 +23,7 @@ TWIST_LABELS = ["v_x (m/s)", "v_y (m/s)", "v_z (m/s)", "ω_x (rad/s)", "ω_y (ra
 
 def _title(result: RunResult) -> str:
     s = result.scenario
-    return f"{law_name(s.method)}, {s.task} {s.amount:g}: {result.metrics.termination}"
+    return f"{law_label(s.method)}, {s.task} {s.amount:g}: {result.metrics.termination}"
 
 
 def feature_tracks(result: RunResult, axis=None):
@@ -144,7 +144,7 @@ def condition_number(result: RunResult, axis=None):
     figure, axis = _figure(axis)
     values = interaction_condition(result)
     if values is None:
-        axis.text(0.5, 0.5, f"{law_name(result.scenario.method)}: no interaction matrix",
+        axis.text(0.5, 0.5, f"{law_label(result.scenario.method)}: no interaction matrix",
                   ha="center", va="center", transform=axis.transAxes)
     else:
         axis.plot(result.t, values, label="condition number")

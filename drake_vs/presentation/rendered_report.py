@@ -11,7 +11,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Patch
 
-from drake_vs.presentation.style import law_colour, law_name, save_figure
+from drake_vs.presentation.style import (
+    figure_text,
+    law_cell,
+    law_colour,
+    law_label,
+    markdown_text,
+    save_figure,
+)
 from drake_vs.studies.rendered import RenderedStudy
 
 
@@ -52,12 +59,12 @@ def rendered_figures(study: RenderedStudy, rows: list[dict], folder: Path) -> li
         errors.bar(x + offset, median, width, color=colours, hatch=hatch, edgecolor="black")
     for axis, title in ((rates, "success rate"), (times, "median time to convergence (s)"),
                         (errors, "measurement error (px): median, 95th percentile (grey)")):
-        axis.set_xticks(x, [law_name(m) for m in study.methods], rotation=30, ha="right",
+        axis.set_xticks(x, [law_label(m) for m in study.methods], rotation=30, ha="right",
                         fontsize=8)
         axis.set_title(title, fontsize=10)
     rates.set_ylim(0, 1.05)
     figure.legend(handles=[Patch(facecolor="white", edgecolor="black",
-                                 hatch=None if i == 0 else "//", label=label)
+                                 hatch=None if i == 0 else "//", label=figure_text(label))
                            for i, label in enumerate(labels)],
                   loc="outside upper center", ncols=len(labels), fontsize=8)
     return save_figure(figure, folder / "rendered")
@@ -86,12 +93,14 @@ def rendered_report(study: RenderedStudy, rows: list[dict], figures: list[Path])
             median = _median([r["measurement_error_median_px"] for r in mine])
             p95 = _median([r["measurement_error_p95_px"] for r in mine])
             lines.append(
-                f"| {law_name(method)} | {condition.label} | {len(converged)}/{len(mine)} | "
+                f"| {law_cell(method)} | {markdown_text(condition.label)} | "
+                f"{len(converged)}/{len(mine)} | "
                 f"{lost} | {_cell(time, '')} | {_cell(final, 'mm', 1e3)} | "
                 f"{_cell(median, 'px')} | {_cell(p95, 'px')} |")
     lines += ["", "## What changed", "", *_changes(study, rows)]
     lines += ["", "Cameras (Scenario fields over the set-up):", ""]
-    lines += [f"- {c.label}: `{c.overrides or '{}'}`" for c in study.conditions]
+    lines += [f"- {markdown_text(c.label)}: {markdown_text(c.overrides or '{}')}"
+              for c in study.conditions]
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
     return "\n".join(lines)
@@ -115,7 +124,7 @@ def _changes(study: RenderedStudy, rows: list[dict]) -> list[str]:
                      and row["termination"] == before[start]["termination"] == "converged"]
             change = (f"time to convergence {np.median(shift):+.3f} s (median over "
                       f"{len(shift)} starts)" if shift else "no start converged under both")
-            found.append(f"- {law_name(method)}, {condition.label}: "
+            found.append(f"- {law_cell(method)}, {markdown_text(condition.label)}: "
                          + (f"{len(differ)} outcome(s) changed ({'; '.join(differ)}); "
                             if differ else "the same outcome from every start; ") + change)
     return found

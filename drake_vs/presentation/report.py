@@ -4,7 +4,7 @@
 from pydrake.common.yaml import yaml_dump_typed
 
 from drake_vs.presentation.findings import Finding
-from drake_vs.presentation.style import law_name
+from drake_vs.presentation.style import law_cell, markdown_text
 from drake_vs.studies.benchmark import Study
 
 
@@ -29,7 +29,7 @@ def report_markdown(study: Study, rows: list[dict], found: list[Finding], *,
         "Kyrki, Kragic and Christensen (IROS 2004), on the tasks and metrics of Gans, "
         "Hutchinson and Corke (2003); the standard set-up (docs/setup.md) unless "
         "overridden. Laws: "
-        + ", ".join(law_name(m) for m in study.methods) + f". {len(rows)} runs in the "
+        + ", ".join(law_cell(m) for m in study.methods) + f". {len(rows)} runs in the "
         f"table; {ran} simulated by this call (the rest came from the cache) in "
         f"{wall_time_s:.1f} s.",
         "",
@@ -43,15 +43,16 @@ def report_markdown(study: Study, rows: list[dict], found: list[Finding], *,
         "|---|---|---|---|---|",
     ]
     for finding in found:
-        lines.append(f"| {finding.figure} | {finding.claim} | {finding.measured} | "
-                     f"{finding.agrees} | {finding.reason} |")
+        lines.append("| " + " | ".join(markdown_text(field) for field in (
+            finding.figure, finding.claim, finding.measured, finding.agrees, finding.reason))
+            + " |")
     lines += ["", "## Results per task", "",
               "Each cell: time to convergence (s) / max. feature excursion (px); a run that "
               "did not converge shows its termination instead.", ""]
     for sweep in study.tasks:
         task = sweep.task
         lines += [f"### {task}", "",
-                  "| amount | " + " | ".join(law_name(m) for m in study.methods) + " |",
+                  "| amount | " + " | ".join(law_cell(m) for m in study.methods) + " |",
                   "|---" * (len(study.methods) + 1) + "|"]
         for amount in sweep.resolved_amounts():
             cells = []

@@ -14,7 +14,14 @@ import numpy as np
 
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.rendered_report import rendered_figures, rendered_report
-from drake_vs.presentation.style import law_colour, law_name, save_figure
+from drake_vs.presentation.style import (
+    figure_text,
+    law_cell,
+    law_colour,
+    law_label,
+    markdown_text,
+    save_figure,
+)
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
 from drake_vs.studies.statistics import OUTCOMES, success_map, summarise
@@ -31,7 +38,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
     """Success rates with 95 % intervals and failure reasons; distributions of time to
     convergence and path length ratio; success maps over rotation angle × distance."""
     summaries = summarise(rows, study.methods)
-    names = [law_name(s.method) for s in summaries]
+    names = [law_label(s.method) for s in summaries]
     paths = []
     figure, (rates, reasons) = plt.subplots(1, 2, figsize=(11, 3.8), layout="constrained")
     x = np.arange(len(summaries))
@@ -60,10 +67,10 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
         t = [r["time_to_convergence_s"] for r in converged if r["time_to_convergence_s"]]
         ratio = [r["path_length_ratio"] for r in converged if r["path_length_ratio"]]
         if t:
-            times.hist(t, bins=30, histtype="step", color=color, label=law_name(method))
+            times.hist(t, bins=30, histtype="step", color=color, label=law_label(method))
         if ratio:
             ratios.hist(np.minimum(ratio, 5.0), bins=np.linspace(1, 5, 41), histtype="step",
-                        color=color, label=law_name(method))
+                        color=color, label=law_label(method))
     times.set_xlabel("time to convergence (s), converged runs")
     ratios.set_xlabel("path length ratio (clipped at 5), converged runs")
     for axis in (times, ratios):
@@ -84,7 +91,7 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
         fraction, _ = success_map(rows, method, rotation_edges, distance_edges)
         image = axis.pcolormesh(distance_edges, rotation_edges, fraction, vmin=0, vmax=1,
                                 cmap="viridis")
-        axis.set_title(law_name(method), fontsize=9)
+        axis.set_title(law_label(method), fontsize=9)
         axis.set_xlabel("distance to target (m)")
         axis.set_ylabel("initial rotation (deg)")
     for axis in list(axes.flat)[len(study.methods):]:
@@ -120,7 +127,7 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
                                                 (s.path_ratio_quantiles, 3)))
         rate = (f"{s.rate:.1%} | {s.interval[0]:.1%} – {s.interval[1]:.1%}" if s.runs
                 else "no runs | —")
-        lines.append(f"| {law_name(s.method)} | {rate} | {times} | {ratios} | "
+        lines.append(f"| {law_cell(s.method)} | {rate} | {times} | {ratios} | "
                      + " | ".join(str(s.outcomes[o]) for o in OUTCOMES) + " |")
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
@@ -145,9 +152,10 @@ def robustness_figures(study: RobustnessStudy, rows: list[dict], folder: Path) -
                                 (axes[1], median, "median time to convergence (s)")):
         image = axis.imshow(values, aspect="auto", cmap="viridis")
         axis.set_xticks(range(len(study.methods)),
-                        [law_name(m) for m in study.methods], rotation=30, ha="right",
+                        [law_label(m) for m in study.methods], rotation=30, ha="right",
                         fontsize=8)
-        axis.set_yticks(range(len(labels)), labels, fontsize=8)
+        axis.set_yticks(range(len(labels)), [figure_text(label) for label in labels],
+                        fontsize=8)
         axis.set_title(title, fontsize=10)
         for (i, j), value in np.ndenumerate(values):
             if np.isfinite(value):
@@ -163,7 +171,7 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
              f"{len(study.conditions)} camera conditions × {starts} starting poses (the "
              f"benchmark's tasks) × {len(study.methods)} laws = {len(rows)} runs. Each cell: "
              "runs converged / runs, median time to convergence (s).", "",
-             "| condition | " + " | ".join(law_name(m) for m in study.methods) + " |",
+             "| condition | " + " | ".join(law_cell(m) for m in study.methods) + " |",
              "|---" * (len(study.methods) + 1) + "|"]
     for condition in study.conditions:
         cells = []
@@ -173,9 +181,10 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
             times = [r["time_to_convergence_s"] for r in mine if r["termination"] == "converged"]
             median = f"{np.median(times):.2f}" if times else "—"
             cells.append(f"{len(times)}/{len(mine)}, {median}")
-        lines.append(f"| {condition.label} | " + " | ".join(cells) + " |")
+        lines.append(f"| {markdown_text(condition.label)} | " + " | ".join(cells) + " |")
     lines += ["", "Conditions (Scenario fields over the set-up):", ""]
-    lines += [f"- {c.label}: `{c.overrides or '{}'}`" for c in study.conditions]
+    lines += [f"- {markdown_text(c.label)}: {markdown_text(c.overrides or '{}')}"
+              for c in study.conditions]
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
     return "\n".join(lines)

@@ -9,7 +9,9 @@ built-in law uses, the same in every figure and on every machine.
 """
 
 import dataclasses as dc
+import html
 import io
+import re
 import zlib
 from pathlib import Path
 
@@ -56,8 +58,36 @@ FIGURE_RC = {"svg.hashsalt": "drake-vs"}
 
 
 def law_name(method: str) -> str:
-    """The law's name as figures and reports print it (the method string if not in LAWS)."""
+    """The law's name as reports print it (the method string if not in LAWS)."""
     return LAWS[method].name if method in LAWS else method
+
+
+def figure_text(text: str) -> str:
+    """``text`` as a figure prints it literally: each ``$`` escaped, so that matplotlib shows
+    a dollar sign rather than reading mathtext (which can fail to parse)."""
+    return str(text).replace("$", r"\$")
+
+
+def law_label(method: str) -> str:
+    """The law's name as a figure prints it (``figure_text`` of ``law_name``)."""
+    return figure_text(law_name(method))
+
+
+# Characters Markdown reads as markup (CommonMark escapes any ASCII punctuation).
+_MARKDOWN_MARKUP = re.compile(r"([\\`*_\[\]|#!~])")
+
+
+def markdown_text(text: str) -> str:
+    """``text`` shown literally in a Markdown line or table cell: ``& < >`` as HTML entities
+    (no raw HTML reaches the page), Markdown's markup characters backslash-escaped, line
+    breaks as spaces."""
+    escaped = html.escape(" ".join(str(text).splitlines()), quote=False)
+    return _MARKDOWN_MARKUP.sub(r"\\\1", escaped)
+
+
+def law_cell(method: str) -> str:
+    """The law's name in a Markdown report (``markdown_text`` of ``law_name``)."""
+    return markdown_text(law_name(method))
 
 
 def law_colour(method: str) -> str:
