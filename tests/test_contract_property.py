@@ -9,7 +9,10 @@ the falsifying example and the blob that reproduces it (``@reproduce_failure``).
 
 import json
 import math
+import sys
+import types
 
+import numpy as np
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pydrake.common.yaml import yaml_dump
@@ -159,3 +162,72 @@ def test_every_yaml_scenario_is_an_error_or_a_run_with_a_reason(fields):
 @given(scenario_fields([n for n in SCENARIO_FIELDS if n not in ("X_OD", "X_DC_initial")]))
 def test_every_python_scenario_is_an_error_or_a_run_with_a_reason(fields):
     _holds_the_contract(lambda: scenario_with(**fields, **BOUNDED))
+
+
+# Laws from outside the package with drawn ports: each input and output a name (one a law
+# may have, or another), a kind (a vector of a drawn size, a RigidTransform, a str) and, for
+# a vector output, what it gives (zeros, a small twist, NaN).
+PORT_NAMES = ["X_CO", "homography", "image_points", "depths", "V_C", "error", "twist", ""]
+PORT_KINDS = st.one_of(st.tuples(st.just("vector"), st.integers(0, 20)),
+                       st.just(("pose", None)), st.just(("text", None)))
+ANY_PORT = st.tuples(st.sampled_from(PORT_NAMES), PORT_KINDS)
+# The ports the standard set-up's law may have (six points), mostly drawn.
+LAW_INPUT = st.sampled_from([("X_CO", ("pose", None)), ("image_points", ("vector", 12)),
+                             ("depths", ("vector", 6))])
+# Mostly distinct names (Drake refuses a second port of a name: that is drawn too).
+INPUTS = st.tuples(st.lists(mostly(LAW_INPUT, ANY_PORT), max_size=3), st.integers(0, 9)).map(
+    lambda drawn: drawn[0] if drawn[1] == 0 else list({n: (n, k) for n, k in drawn[0]}.values()))
+OUTPUTS = st.tuples(st.integers(0, 9).map(lambda i: [] if i == 0 else [("V_C", ("vector", 6))]),
+                    st.lists(mostly(st.tuples(st.just("error"), st.tuples(
+                        st.just("vector"), st.integers(1, 12))), ANY_PORT), max_size=2,
+                             unique_by=lambda port: port[0])
+                    ).map(lambda parts: parts[0] + parts[1])
+OUTPUT_VALUES = st.sampled_from([0.0, 0.01, math.nan])
+_OUTSIDE = types.ModuleType("contract_outside_laws")
+sys.modules[_OUTSIDE.__name__] = _OUTSIDE
+
+
+def outside_law(inputs: list, outputs: list, value: float) -> str:
+    """A LeafSystem class with these ports, put in a module of its own; its method path."""
+    from pydrake.common.value import AbstractValue
+    from pydrake.math import RigidTransform
+    from pydrake.systems.framework import LeafSystem
+
+    def declare(system: LeafSystem, ports: list, output: bool) -> None:
+        for index, (name, (kind, size)) in enumerate(ports):
+            name = name or f"port{index}"  # Drake names an unnamed port itself
+            if output and kind == "vector":
+                system.DeclareVectorOutputPort(
+                    name, size, lambda context, out: out.SetFromVector(
+                        np.full(out.size(), value)))
+            elif output:
+                model = AbstractValue.Make(RigidTransform() if kind == "pose" else "")
+                system.DeclareAbstractOutputPort(name, model.Clone, lambda context, out: None)
+            elif kind == "vector":
+                system.DeclareVectorInputPort(name, size)
+            else:
+                system.DeclareAbstractInputPort(
+                    name, AbstractValue.Make(RigidTransform() if kind == "pose" else ""))
+
+    class Law(LeafSystem):
+        def __init__(self) -> None:
+            super().__init__()
+            declare(self, inputs, output=False)
+            declare(self, outputs, output=True)
+
+    name = f"Law{len(vars(_OUTSIDE))}"
+    setattr(_OUTSIDE, name, Law)
+    return f"{_OUTSIDE.__name__}:{name}"
+
+
+@CONTRACT
+@given(INPUTS, OUTPUTS, OUTPUT_VALUES,
+       mostly(st.just("auto"), st.sampled_from(["true", "homography", "none"])),
+       mostly(st.just(False), st.just(True)))
+def test_every_outside_law_is_an_error_or_a_run_with_a_reason(inputs, outputs, value,
+                                                              estimator, adaptive):
+    method = outside_law(inputs, outputs, value)
+    extra = {"adaptive_gain": {}} if adaptive else {}
+    _holds_the_contract(lambda: scenario_with(
+        method=method, estimator=estimator, task="general-motion", amount=20.0,
+        horizon_s=0.5, **extra, **BOUNDED))
