@@ -20,7 +20,10 @@ from __future__ import annotations
 import contextlib
 import signal
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from drake_vs.errors import ConfigError
 
 _received = 0  # SIGINTs received while counting_ctrl_c was active
 _counting = 0  # how many counting_ctrl_c are active (nested runs)
@@ -70,6 +73,27 @@ def is_ctrl_c(since: int) -> bool:
     if handler is _count_then_interrupt and _counting:
         return _received > since
     return handler is not signal.SIG_IGN
+
+
+def raised_by_code(error: BaseException, since: int) -> bool:
+    """Whether ``error``, caught from a plug-in's code, is that code's own failure: any
+    exception, an exit, or a KeyboardInterrupt that no Ctrl-C since ``since`` caused."""
+    return not isinstance(error, KeyboardInterrupt) or not is_ctrl_c(since)
+
+
+def call_plug_in(function: Callable[[], Any], failure: Callable[[BaseException], str]) -> Any:
+    """``function()``, code from outside the package (an import, a factory): what it raises,
+    its ``sys.exit`` and its own KeyboardInterrupt included, is a ConfigError with the
+    message ``failure(error)``; the user's Ctrl-C goes on."""
+    since = ctrl_c_count()
+    with counting_ctrl_c():
+        try:
+            return function()
+        except (Exception, SystemExit, KeyboardInterrupt) as error:
+            if not raised_by_code(error, since):
+                raise
+            message = failure(error)
+    raise ConfigError(message)
 
 
 def request_stop(error: BaseException | None = None) -> None:

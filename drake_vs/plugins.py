@@ -28,6 +28,7 @@ if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help start
 
 from drake_vs import plugin_sources
 from drake_vs.errors import ConfigError
+from drake_vs.interrupts import call_plug_in
 
 LAW_GROUP = "drake_vs.laws"
 ESTIMATOR_GROUP = "drake_vs.estimators"
@@ -100,20 +101,17 @@ def load(name: str, group: str) -> object:
 
 def _find(name: str, group: str) -> object:
     what = _what(group)
-    if not is_path(name):
-        try:
-            return installed(group)[name].load()
-        except (Exception, SystemExit) as error:  # a package that fails to import, or exits
-            raise ConfigError(f"{what} {name!r} (entry point {installed(group)[name].value}): "
-                              f"cannot load it: {type(error).__name__}: {error}") from None
+    if not is_path(name):  # a package that fails to import, or exits
+        point = installed(group)[name]
+        return call_plug_in(point.load, lambda error: (
+            f"{what} {name!r} (entry point {point.value}): cannot load it: "
+            f"{type(error).__name__}: {error}"))
     if not _PATH.match(name):
         raise ConfigError(f"{what} {name!r}: not of the form package.module:Name")
     module_name, _, attribute = name.partition(":")
-    try:
-        module = importlib.import_module(module_name)
-    except (Exception, SystemExit) as error:  # ImportError, or the module's own error or exit
-        raise ConfigError(f"{what} {name!r}: cannot import {module_name}: "
-                          f"{type(error).__name__}: {error}") from None
+    # ImportError, or the module's own error or exit
+    module = call_plug_in(lambda: importlib.import_module(module_name), lambda error: (
+        f"{what} {name!r}: cannot import {module_name}: {type(error).__name__}: {error}"))
     target = module
     for part in attribute.split("."):
         if not hasattr(target, part):
@@ -187,11 +185,9 @@ def _call(factory: Callable, name: str, what: str, arguments: dict) -> LeafSyste
         accepted = {p.name for p in parameters if p.kind in (
             inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)}
         chosen = {key: value for key, value in arguments.items() if key in accepted}
-    try:
-        system = factory(**chosen)
-    except (Exception, SystemExit) as error:  # a plug-in's sys.exit is its failure, said so
-        raise ConfigError(f"{what} {name!r}: making it failed: {type(error).__name__}: "
-                          f"{error}") from None
+    # A plug-in's sys.exit (or own KeyboardInterrupt) is its failure, said so.
+    system = call_plug_in(lambda: factory(**chosen), lambda error: (
+        f"{what} {name!r}: making it failed: {type(error).__name__}: {error}"))
     if not isinstance(system, LeafSystem):
         raise ConfigError(f"{what} {name!r}: gave a {type(system).__name__}, not a "
                           "LeafSystem (a class or a factory of one)")

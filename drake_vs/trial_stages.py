@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from drake_vs.geometry import DegenerateGeometryError
-from drake_vs.interrupts import ctrl_c_count, is_ctrl_c
+from drake_vs.interrupts import ctrl_c_count, raised_by_code
 
 
 @dc.dataclass
@@ -61,7 +61,7 @@ class TrialStages:
     def law_raised(self, error: BaseException) -> bool:
         """Whether ``error``, caught from a law's calc, is the law's failure rather than the
         user's Ctrl-C (which must go on to stop the program)."""
-        return not (isinstance(error, KeyboardInterrupt) and is_ctrl_c(self.ctrl_c_mark))
+        return raised_by_code(error, self.ctrl_c_mark)
 
     def accept(self, time_s: float, state: np.ndarray) -> None:
         """A step ended at this accepted time and (continuous) state: forget the trials."""

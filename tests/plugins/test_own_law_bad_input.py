@@ -35,6 +35,8 @@ BAD_LAWS = [
     ("support.bad_laws:raises", "making it failed: RuntimeError: this law cannot be made"),
     ("support.bad_laws:exits", "making it failed: SystemExit: 3"),
     ("support.bad_laws:ExitsWhenMade", "making it failed: SystemExit: 0"),
+    ("support.bad_laws:InterruptsWhenMade",
+     "making it failed: KeyboardInterrupt: raised by the law's constructor"),
     # Callables that make no LeafSystem are named, never called.
     ("sys:exit", "builtin_function_or_method is not a LeafSystem class or a factory of one "
      "(a Python function that makes one); it was not called"),

@@ -34,6 +34,14 @@ def exits(*, gain: float) -> LeafSystem:
     sys.exit(3)
 
 
+class InterruptsWhenMade(LeafSystem):
+    """A law whose constructor raises ``KeyboardInterrupt`` itself (no Ctrl-C)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        raise KeyboardInterrupt("raised by the law's constructor")
+
+
 class ExitsWhenMade(LeafSystem):
     """A law whose constructor calls ``sys.exit(0)``."""
 
