@@ -99,9 +99,14 @@ def pixel_error(result: RunResult, axis=None):
     return figure
 
 
+# The laws whose interaction matrix ``interaction_condition`` knows.
+INTERACTION_MATRIX_LAWS = ("ibvs", "deguchi", "partitioned", "2.5d", "shortest-path", "hybrid")
+
+
 def interaction_condition(result: RunResult) -> np.ndarray | None:
     """The condition number of the law's interaction matrix at each logged step (true
-    depths), or None for a law without one (PBVS).
+    depths), or None for a law without one (PBVS) or one this module does not know (a law
+    from outside the package).
 
     IBVS: the stacked L of its depth mode; Deguchi: L_ω; partitioned: its four-axis L_xy;
     shortest-path and hybrid: L_ωxy of the control point (the object origin); 2.5-D: the
@@ -109,7 +114,7 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
     """
     scenario = result.scenario
     method = scenario.method
-    if method == "pbvs":
+    if method not in INTERACTION_MATRIX_LAWS:
         return None
     from drake_vs.diagram import X_WO
 
@@ -132,7 +137,7 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
             matrix = stacked_interaction_matrix(xy, Z)[:, [0, 1, 3, 4]]
         elif method == "2.5d":
             matrix = np.array([[-1.0, 0.0, x], [0.0, -1.0, y], [0.0, 0.0, -1.0]])
-        else:  # shortest-path, hybrid: L_ωxy, columns 4–5 of L (any depth)
+        else:  # shortest-path and hybrid: L_ωxy, columns 4–5 of L (any depth)
             matrix = interaction_matrix(x, y, 1.0)[:, 3:5]
         values.append(np.linalg.cond(matrix) if np.all(np.isfinite(matrix)) else np.nan)
     return np.array(values)
@@ -140,7 +145,7 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
 
 def condition_number(result: RunResult, axis=None):
     """The condition number of the law's interaction matrix against time (see
-    ``interaction_condition``); an empty panel saying so for PBVS."""
+    ``interaction_condition``); an empty panel saying so for a law without one."""
     figure, axis = _figure(axis)
     values = interaction_condition(result)
     if values is None:
