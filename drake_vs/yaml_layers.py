@@ -88,9 +88,10 @@ def check_unique_keys(text: str, where: str) -> None:
                 if isinstance(key, yaml.ScalarNode):
                     line = key.start_mark.line + 1
                     if key.value in seen:
+                        lines = (f"line {line}" if seen[key.value] == line
+                                 else f"lines {seen[key.value]} and {line}")
                         raise ConfigError(f"{where}: the key {key.value!r} is written twice "
-                                          f"in one mapping (lines {seen[key.value]} and "
-                                          f"{line}); keep one")
+                                          f"in one mapping ({lines}); keep one")
                     seen[key.value] = line
                 pending.append(value)
 

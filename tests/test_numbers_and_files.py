@@ -42,8 +42,8 @@ def test_a_nested_setting_yaml_cannot_write_is_one_line():
 def test_a_key_written_twice_is_refused_with_its_lines(tmp_path, text, key, lines):
     path = tmp_path / "scenario.yaml"
     path.write_text(text, encoding="utf-8")
-    expected = (f"the key {key!r} is written twice in one mapping (lines {lines[0]} and "
-                f"{lines[1]}); keep one")
+    where = f"line {lines[0]}" if lines[0] == lines[1] else f"lines {lines[0]} and {lines[1]}"
+    expected = f"the key {key!r} is written twice in one mapping ({where}); keep one"
     with pytest.raises(ConfigError, match=f"configuration file {path}: .*".replace(
             "(", r"\(").replace(")", r"\)")) as error:
         load_scenario(filename=path)

@@ -11,14 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Patch
 
-from drake_vs.presentation.style import (
-    figure_text,
-    law_cell,
-    law_colour,
-    law_label,
-    markdown_text,
-    save_figure,
-)
+from drake_vs.presentation import style
 from drake_vs.studies.rendered import RenderedStudy
 
 
@@ -50,7 +43,7 @@ def rendered_figures(study: RenderedStudy, rows: list[dict], folder: Path) -> li
                 for m in mine]
         offset = (i - (len(labels) - 1) / 2) * width
         hatch = None if i == 0 else "//"
-        colours = [law_colour(method) for method in study.methods]
+        colours = [style.law_colour(method) for method in study.methods]
         rates.bar(x + offset, rate, width, color=colours, hatch=hatch, edgecolor="black")
         times.bar(x + offset, time, width, color=colours, hatch=hatch, edgecolor="black")
         median = [_median([r["measurement_error_median_px"] for r in m]) for m in mine]
@@ -59,15 +52,15 @@ def rendered_figures(study: RenderedStudy, rows: list[dict], folder: Path) -> li
         errors.bar(x + offset, median, width, color=colours, hatch=hatch, edgecolor="black")
     for axis, title in ((rates, "success rate"), (times, "median time to convergence (s)"),
                         (errors, "measurement error (px): median, 95th percentile (grey)")):
-        axis.set_xticks(x, [law_label(m) for m in study.methods], rotation=30, ha="right",
+        axis.set_xticks(x, [style.law_label(m) for m in study.methods], rotation=30, ha="right",
                         fontsize=8)
         axis.set_title(title, fontsize=10)
     rates.set_ylim(0, 1.05)
     figure.legend(handles=[Patch(facecolor="white", edgecolor="black",
-                                 hatch=None if i == 0 else "//", label=figure_text(label))
+                                 hatch=None if i == 0 else "//", label=style.figure_text(label))
                            for i, label in enumerate(labels)],
                   loc="outside upper center", ncols=len(labels), fontsize=8)
-    return save_figure(figure, folder / "rendered")
+    return style.save_figure(figure, folder / "rendered")
 
 
 def rendered_report(study: RenderedStudy, rows: list[dict], figures: list[Path]) -> str:
@@ -93,13 +86,13 @@ def rendered_report(study: RenderedStudy, rows: list[dict], figures: list[Path])
             median = _median([r["measurement_error_median_px"] for r in mine])
             p95 = _median([r["measurement_error_p95_px"] for r in mine])
             lines.append(
-                f"| {law_cell(method)} | {markdown_text(condition.label)} | "
+                f"| {style.law_cell(method)} | {style.markdown_text(condition.label)} | "
                 f"{len(converged)}/{len(mine)} | "
                 f"{lost} | {_cell(time, '')} | {_cell(final, 'mm', 1e3)} | "
                 f"{_cell(median, 'px')} | {_cell(p95, 'px')} |")
     lines += ["", "## What changed", "", *_changes(study, rows)]
     lines += ["", "Cameras (Scenario fields over the set-up):", ""]
-    lines += [f"- {markdown_text(c.label)}: {markdown_text(c.overrides or '{}')}"
+    lines += [f"- {style.markdown_text(c.label)}: {style.markdown_text(c.overrides or '{}')}"
               for c in study.conditions]
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
@@ -124,7 +117,7 @@ def _changes(study: RenderedStudy, rows: list[dict]) -> list[str]:
                      and row["termination"] == before[start]["termination"] == "converged"]
             change = (f"time to convergence {np.median(shift):+.3f} s (median over "
                       f"{len(shift)} starts)" if shift else "no start converged under both")
-            found.append(f"- {law_cell(method)}, {markdown_text(condition.label)}: "
+            found.append(f"- {style.law_cell(method)}, {style.markdown_text(condition.label)}: "
                          + (f"{len(differ)} outcome(s) changed ({'; '.join(differ)}); "
                             if differ else "the same outcome from every start; ") + change)
     return found
