@@ -160,7 +160,7 @@ class Scenario:
         if external_estimator:  # what it gives is checked where the loop is built
             plugins.load(self.estimator, plugins.ESTIMATOR_GROUP)
         elif self.method in METHODS:
-            allowed = METHODS[self.method].estimators or ("none",)
+            allowed = estimators_of(self.method, {}) or ("none",)
             if self.estimator != "auto" and self.estimator not in allowed:
                 raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method};"
                                   f" choose one of: auto, {', '.join(allowed)}")

@@ -15,19 +15,13 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
-from drake_vs import plugins
+from drake_vs import plugins, registry
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
 from drake_vs.command_shaping import add_command_stages, check_adaptive_gain
 from drake_vs.config import Scenario
-from drake_vs.controllers import CONTROLLERS, goal_image_px
+from drake_vs.control.goal import goal_image_px
 from drake_vs.errors import ConfigError
-from drake_vs.estimation import (
-    FiorePoseEstimator,
-    HomographyEstimator,
-    RefinedPoseEstimator,
-    TruePoseEstimator,
-)
 from drake_vs.kinematics import CameraKinematics
 from drake_vs.measurement import add_measurement, add_projection
 from drake_vs.port_fit import check_inputs, connect, describe, loop_signals
@@ -35,9 +29,7 @@ from drake_vs.projection import CameraProjection
 from drake_vs.rendering.sphere_image import dot_diameters_px
 from drake_vs.rendering.tracker import DotTracker
 from drake_vs.tasks import initial_pose
-
-# The target frame is the world frame in the standard set-up (docs/setup.md).
-X_WO = RigidTransform()
+from drake_vs.world import X_WO
 
 
 @dc.dataclass(frozen=True)
@@ -123,22 +115,14 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
             (drake_vs.plugins).
     """
     name = scenario.resolved_estimator()
-    if name == "none":
+    if name == registry.NO_ESTIMATOR:
         return None, ""
     if plugins.is_external(name, plugins.ESTIMATOR_GROUP):
         return plugins.make_estimator(
             name, camera=scenario.assumed_camera(), target=scenario.target,
             X_OD=scenario.goal_pose(), desired_image_points_px=s_star), "image_points"
-    if name == "true":
-        return TruePoseEstimator(X_WO=X_WO), "X_WC"
-    if name in ("fiore", "refined"):
-        system = FiorePoseEstimator if name == "fiore" else RefinedPoseEstimator
-        return system(camera=scenario.assumed_camera(), target=scenario.target), "image_points"
-    return HomographyEstimator(
-        camera=scenario.assumed_camera(),
-        desired_image_points=s_star,
-        plane_point_indices=scenario.target.plane_points().tolist(),
-    ), "image_points"
+    info = registry.estimator_info(name)
+    return info.make(scenario, s_star), info.reads
 
 
 def task_initial_pose(scenario: Scenario, X_WD: RigidTransform) -> RigidTransform:
@@ -154,10 +138,10 @@ def make_controller(scenario: Scenario) -> LeafSystem:
     Raises:
         ConfigError: when the law cannot serve the scenario's target or goal.
     """
-    if scenario.method not in CONTROLLERS:
+    if scenario.method not in registry.BUILT_IN_LAWS:
         return plugins.make_law(scenario.method, **scenario.law_arguments())
     try:
-        return CONTROLLERS[scenario.method](scenario)
+        return registry.law_info(scenario.method).make(scenario)
     except ValueError as error:
         raise ConfigError(f"{scenario.method}: {error}") from None
 

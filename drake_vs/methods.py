@@ -1,28 +1,17 @@
-"""The control laws a run can use, by their command-line names (docs/laws/index.md): what each
-is and which pose estimators serve it. How each law's system is made from a Scenario is
-``drake_vs.controllers``; a law from outside the package (``package.module:Name`` or an
+"""The control laws a run can use, by their command-line names (docs/laws/index.md), and
+the pose estimators that serve each: the built-in ones of ``drake_vs.registry``, then those
+of installed packages; a law from outside the package (``package.module:Name`` or an
 installed short name) is ``drake_vs.plugins``'s."""
 
-import dataclasses as dc
-
-from drake_vs import plugins
+from drake_vs import plugins, registry
 from drake_vs.errors import ConfigError
-
-
-@dc.dataclass(frozen=True)
-class MethodSpec:
-    """A law: its description, and the estimators it can run on (the first is the default;
-    none for the laws that read only the image and depths)."""
-
-    description: str
-    estimators: tuple[str, ...]
 
 
 def law_names() -> list[str]:
     """Every law by name: the built-in ones, then those installed packages offer (one that
     takes a built-in law's name is not used, with a warning)."""
     installed = plugins.installed(plugins.LAW_GROUP)
-    for name in installed.keys() & METHODS.keys():
+    for name in installed.keys() & set(METHODS):
         plugins.warn_shadowed(installed[name], plugins.LAW_GROUP)
     return list(METHODS) + [name for name in installed if name not in METHODS]
 
@@ -32,8 +21,8 @@ def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
     reads no estimate); ``law_arguments`` make a law from outside the package, once, to see
     what it reads (``Scenario.law_arguments``)."""
     if method in METHODS:
-        return METHODS[method].estimators
-    return plugins.BUILT_IN_ESTIMATORS.get(plugins.law_reads(method, law_arguments), ())
+        return registry.law_info(method).estimators
+    return registry.estimators_giving(plugins.law_reads(method, law_arguments))
 
 
 def check_methods(names) -> None:
@@ -51,18 +40,5 @@ def check_methods(names) -> None:
         plugins.load(name, plugins.LAW_GROUP)
 
 
-METHODS: dict[str, MethodSpec] = {
-    "pbvs": MethodSpec("position-based visual servoing (docs/laws/pbvs.md)",
-                       ("fiore", "true", "refined")),
-    "shortest-path": MethodSpec("the paper's shortest-path law (docs/laws/shortest-path.md)",
-                                ("fiore", "true", "refined")),
-    "hybrid": MethodSpec("the paper's hybrid homography law (docs/laws/hybrid.md)",
-                         ("homography",)),
-    "deguchi": MethodSpec("Deguchi (1998): shortest-path translation, image-Jacobian "
-                          "rotation (docs/laws/deguchi.md)", ("fiore", "true", "refined")),
-    "ibvs": MethodSpec("image-based visual servoing (docs/laws/ibvs.md)", ()),
-    "2.5d": MethodSpec("2.5-D visual servoing, Malis et al. 1999 (docs/laws/two-and-half-d.md)",
-                       ("homography",)),
-    "partitioned": MethodSpec("partitioned IBVS, Corke and Hutchinson 2001 "
-                              "(docs/laws/partitioned.md)", ()),
-}
+# Every built-in law's name, in the registry's order (drake_vs.registry).
+METHODS: tuple[str, ...] = tuple(registry.BUILT_IN_LAWS)

@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
     from pydrake.systems.framework import LeafSystem
 
-from drake_vs import plugin_sources
+from drake_vs import plugin_sources, registry
 from drake_vs.errors import ConfigError
 from drake_vs.interrupts import call_plug_in
 
@@ -35,8 +35,6 @@ ESTIMATOR_GROUP = "drake_vs.estimators"
 # The inputs a law may read, and the outputs an estimator may give.
 LAW_INPUTS = ("X_CO", "homography", "image_points", "depths")
 ESTIMATES = ("X_CO", "homography")
-# The built-in estimators that give each estimate.
-BUILT_IN_ESTIMATORS = {"X_CO": ("fiore", "true", "refined"), "homography": ("homography",)}
 _PATH = re.compile(r"^[A-Za-z_]\w*(\.[A-Za-z_]\w*)*:[A-Za-z_]\w*(\.[A-Za-z_]\w*)*$")
 
 
@@ -51,8 +49,7 @@ class PluginWarning(UserWarning):
 
 # The names the package's own estimators take: an installed one never replaces them (the
 # built-in laws' names are kept from installed ones by drake_vs.methods.law_names).
-BUILT_IN_ESTIMATOR_NAMES = ("auto", "none", *(name for names in BUILT_IN_ESTIMATORS.values()
-                                              for name in names))
+BUILT_IN_ESTIMATOR_NAMES = ("auto", *registry.estimator_names())
 
 
 def warn_shadowed(point: importlib.metadata.EntryPoint, group: str) -> None:

@@ -16,12 +16,15 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.goal import image_law_arguments
 from drake_vs.control.image_based import ImageBasedController
 from drake_vs.geometry import (
     compiled_interaction_matrix,
     compiled_least_squares,
     full_rank_solution,
+    stacked_interaction_matrix,
 )
+from drake_vs.registry import LawInfo
 
 
 def deguchi_velocity(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray, p_CD: np.ndarray,
@@ -95,3 +98,19 @@ class DeguchiController(ImageBasedController):
     def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         p_CD = self._X_CO.Eval(context).multiply(self.X_OD.translation())
         return deguchi_error(xy, self.xy_star, p_CD)
+
+
+def _rotation_matrix(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: float
+                     ) -> np.ndarray:
+    """L_ω: the rotation columns of the stacked interaction matrix."""
+    return stacked_interaction_matrix(xy, Z)[:, 3:]
+
+
+DeguchiController.law_info = LawInfo(
+    title="Deguchi",
+    summary="Deguchi (1998): shortest-path translation, image-Jacobian rotation "
+            "(docs/laws/deguchi.md)",
+    make=lambda scenario: DeguchiController(**image_law_arguments(scenario)),
+    estimators=("fiore", "true", "refined"),
+    colour="#2ca02c", marker="^",  # tab:green
+    interaction_matrix=_rotation_matrix)

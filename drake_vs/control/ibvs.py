@@ -14,12 +14,14 @@ from numba import njit
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
-from drake_vs.control.image_based import ImageBasedController
+from drake_vs.control.goal import image_law_arguments
+from drake_vs.control.image_based import ImageBasedController, desired_view
 from drake_vs.geometry import (
     compiled_interaction_matrix,
     compiled_least_squares,
     full_rank_solution,
 )
+from drake_vs.registry import LawInfo
 
 DEPTH_MODES = ("current", "desired", "mean")
 
@@ -113,3 +115,20 @@ class IbvsController(ImageBasedController):
 
     def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         return ibvs_error(xy, self.xy_star)
+
+
+def _for_scenario(scenario) -> IbvsController:
+    return IbvsController(**image_law_arguments(scenario), depth_mode=scenario.ibvs_depth)
+
+
+def _stacked_matrix(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: float
+                    ) -> np.ndarray:
+    """The stacked L of the scenario's depth mode."""
+    xy_star, Z_star = desired_view(scenario.goal_pose(), scenario.target)
+    return ibvs_interaction_matrix(xy, Z, xy_star, Z_star, scenario.ibvs_depth)
+
+
+IbvsController.law_info = LawInfo(
+    title="IBVS", summary="image-based visual servoing (docs/laws/ibvs.md)",
+    make=_for_scenario, colour="#9467bd", marker="v",  # tab:purple
+    interaction_matrix=_stacked_matrix, camera_path="image")

@@ -24,13 +24,16 @@ from numba import njit
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import PinholeCamera, Target
+from drake_vs.control.goal import image_law_arguments
 from drake_vs.control.image_based import ImageBasedController
 from drake_vs.geometry import (
     DegenerateGeometryError,
     compiled_interaction_matrix,
     compiled_least_squares,
     full_rank_solution,
+    stacked_interaction_matrix,
 )
+from drake_vs.registry import LawInfo
 
 XY_COLUMNS = (0, 1, 3, 4)  # v_x, v_y, ω_x, ω_y
 Z_COLUMNS = (2, 5)  # v_z, ω_z
@@ -160,3 +163,17 @@ class PartitionedController(ImageBasedController):
 
     def error(self, context, xy: np.ndarray, Z: np.ndarray) -> np.ndarray:
         return partitioned_error(xy, self.xy_star, segment=self.segment, polygon=self.polygon)
+
+
+def _four_axis_matrix(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: float
+                      ) -> np.ndarray:
+    """L_xy: the columns of v_x, v_y, ω_x, ω_y of the stacked interaction matrix."""
+    return stacked_interaction_matrix(xy, Z)[:, [0, 1, 3, 4]]
+
+
+PartitionedController.law_info = LawInfo(
+    title="partitioned",
+    summary="partitioned IBVS, Corke and Hutchinson 2001 (docs/laws/partitioned.md)",
+    make=lambda scenario: PartitionedController(**image_law_arguments(scenario)),
+    colour="#7f7f7f", marker="P",  # tab:gray
+    interaction_matrix=_four_axis_matrix, camera_path="image")

@@ -13,6 +13,7 @@ from pydrake.math import RigidTransform
 
 from drake_vs.control.pose_based import PoseBasedController
 from drake_vs.geometry import theta_u
+from drake_vs.registry import LawInfo
 
 
 def pbvs_velocity(R_CD: np.ndarray, p_CD: np.ndarray, gain: float) -> np.ndarray:
@@ -50,3 +51,13 @@ class PbvsController(PoseBasedController):
 
     def error(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         return pbvs_error(X_CD.rotation().matrix(), X_CD.translation())
+
+
+def _for_scenario(scenario) -> PbvsController:
+    return PbvsController(X_OD=scenario.goal_pose(), gain=scenario.law_gain())
+
+
+PbvsController.law_info = LawInfo(
+    title="PBVS", summary="position-based visual servoing (docs/laws/pbvs.md)",
+    make=_for_scenario, estimators=("fiore", "true", "refined"),
+    colour="#1f77b4", marker="o")  # tab:blue

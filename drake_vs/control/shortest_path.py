@@ -16,8 +16,10 @@ from __future__ import annotations
 import numpy as np
 from pydrake.math import RigidTransform
 
+from drake_vs.control.goal import goal_rotation_matrix
 from drake_vs.control.pose_based import PoseBasedController
 from drake_vs.geometry import DegenerateGeometryError, theta_u
+from drake_vs.registry import LawInfo
 
 # |Z| below this many metres puts the object origin in the camera's image plane.
 MIN_ORIGIN_DEPTH_M = 1e-9
@@ -112,3 +114,15 @@ class ShortestPathController(PoseBasedController):
     def error(self, X_CO: RigidTransform, X_CD: RigidTransform) -> np.ndarray:
         return shortest_path_error(X_CD.rotation().matrix(), X_CD.translation(),
                                    X_CO.translation())
+
+
+def _for_scenario(scenario) -> ShortestPathController:
+    return ShortestPathController(X_OD=scenario.goal_pose(), gain=scenario.law_gain())
+
+
+ShortestPathController.law_info = LawInfo(
+    title="shortest path (Kyrki et al.)",
+    summary="the paper's shortest-path law (docs/laws/shortest-path.md)",
+    make=_for_scenario, estimators=("fiore", "true", "refined"),
+    colour="#d62728", marker="s",  # tab:red
+    interaction_matrix=goal_rotation_matrix, camera_path="straight")

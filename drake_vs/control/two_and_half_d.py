@@ -21,9 +21,11 @@ import numpy as np
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import Target
+from drake_vs.control.goal import goal_distance_estimate
 from drake_vs.control.homography_based import PRINCIPAL_RAY, HomographyBasedController
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
 from drake_vs.geometry import DegenerateGeometryError, theta_u
+from drake_vs.registry import LawInfo
 
 
 def two_and_half_d_velocity(
@@ -112,3 +114,23 @@ class TwoAndHalfDController(HomographyBasedController):
         x, y, ratio = reference_point_from_homography(estimate.H, decomposition, self._ray_D)
         return two_and_half_d_error(x, y, self._ray_D[0], self._ray_D[1], ratio,
                                     decomposition.R_CD)
+
+
+def _for_scenario(scenario) -> TwoAndHalfDController:
+    return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
+                                 target=scenario.target,
+                                 goal_distance_estimate_m=goal_distance_estimate(scenario))
+
+
+def _translation_block(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: float
+                       ) -> np.ndarray:
+    """L_v of the reference point (here the object origin's image)."""
+    return np.array([[-1.0, 0.0, x], [0.0, -1.0, y], [0.0, 0.0, -1.0]])
+
+
+TwoAndHalfDController.law_info = LawInfo(
+    title="2.5-D",
+    summary="2.5-D visual servoing, Malis et al. 1999 (docs/laws/two-and-half-d.md)",
+    make=_for_scenario, estimators=("homography",),
+    colour="#8c564b", marker="D",  # tab:brown
+    interaction_matrix=_translation_block)

@@ -1,7 +1,8 @@
 """Pose estimators: systems whose output estimates the target's pose (or the homography)."""
 
+from drake_vs import registry
 from drake_vs.camera import Target
-from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose, model_null_space
+from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose
 from drake_vs.estimation.homography import (
     HomographyDecomposition,
     HomographyEstimate,
@@ -12,18 +13,20 @@ from drake_vs.estimation.homography_estimator import HomographyEstimator
 from drake_vs.estimation.refined import RefinedPoseEstimator, refined_pose
 from drake_vs.estimation.true_pose import TruePoseEstimator
 
-ESTIMATORS = ("true", "fiore", "refined", "homography", "none")
+# Every built-in estimator's name, and "none" (drake_vs.registry).
+ESTIMATORS = registry.estimator_names()
 
 
 def check_target_for(estimator: str, target: Target) -> None:
-    """Raise ValueError unless ``estimator`` (a name in ESTIMATORS) can work on ``target``."""
+    """Raise ValueError unless ``estimator`` (a name in ESTIMATORS) can work on ``target``
+    (its ``EstimatorInfo.check_target``)."""
     if estimator not in ESTIMATORS:
         raise ValueError(f"unknown estimator {estimator!r}; choose one of: "
                          + ", ".join(ESTIMATORS))
-    if estimator in ("fiore", "refined"):
-        model_null_space(target.p_OP)
-    elif estimator == "homography":
-        target.plane_points()
+    if estimator != registry.NO_ESTIMATOR:
+        check = registry.estimator_info(estimator).check_target
+        if check is not None:
+            check(target)
 
 
 __all__ = [

@@ -19,6 +19,7 @@ from pydrake.systems.framework import LeafSystem
 
 from drake_vs.camera import PinholeCamera, Target
 from drake_vs.geometry import DegenerateGeometryError, normalised_pixels
+from drake_vs.registry import EstimatorInfo
 
 # Relative singular-value level below which a matrix is taken to have lost rank.
 RANK_TOLERANCE = 1e-9
@@ -216,3 +217,15 @@ def _image_rays(image_points: np.ndarray, focal: float, c_u: float, c_v: float
     rays = np.ones((len(xy), 3))
     rays[:, :2] = xy
     return rays
+
+
+def target_has_a_model(target: Target) -> None:
+    """Raise ValueError unless Fiore's model can be made of the target's points."""
+    model_null_space(target.p_OP)
+
+
+FiorePoseEstimator.estimator_info = EstimatorInfo(
+    summary="Fiore's linear pose from the image points (docs/estimators.md)", gives="X_CO",
+    make=lambda scenario, s_star: FiorePoseEstimator(camera=scenario.assumed_camera(),
+                                                     target=scenario.target),
+    check_target=target_has_a_model)

@@ -7,7 +7,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.camera import PinholeCamera, Target
 from drake_vs.estimation.fiore import check_image_points
 from drake_vs.estimation.homography import (
     HomographyDecomposition,
@@ -15,6 +15,7 @@ from drake_vs.estimation.homography import (
     PlaneHomography,
 )
 from drake_vs.estimation.homography_decomposition import decompose_and_select
+from drake_vs.registry import EstimatorInfo
 
 
 class HomographyEstimator(LeafSystem):
@@ -85,3 +86,16 @@ class HomographyEstimator(LeafSystem):
         state.get_mutable_abstract_state(self._normal_state).set_value(
             estimate.decomposition.n_D.copy()
         )
+
+
+def _target_has_a_plane(target: Target) -> None:
+    target.plane_points()
+
+
+HomographyEstimator.estimator_info = EstimatorInfo(
+    summary="the plane homography from the image points, decomposed (docs/estimators.md)",
+    gives="homography",
+    make=lambda scenario, s_star: HomographyEstimator(
+        camera=scenario.assumed_camera(), desired_image_points=s_star,
+        plane_point_indices=scenario.target.plane_points().tolist()),
+    check_target=_target_has_a_plane)

@@ -20,8 +20,10 @@ from drake_vs.estimation.fiore import (
     FiorePoseEstimator,
     _image_rays,
     check_image_points,
+    target_has_a_model,
 )
 from drake_vs.geometry import DegenerateGeometryError
+from drake_vs.registry import EstimatorInfo
 
 # Levenberg–Marquardt: at most this many iterations, stopping when a step changes the pose
 # by less than STEP_TOLERANCE (radians and metres) or the squared error by less than
@@ -141,3 +143,11 @@ class RefinedPoseEstimator(FiorePoseEstimator):
         R_CO, p_CO = refined_pose(self._model.p_OP, self._image_points.Eval(context),
                                   self._camera, self._model)
         output.set_value(RigidTransform(RotationMatrix(R_CO), p_CO))
+
+
+RefinedPoseEstimator.estimator_info = EstimatorInfo(
+    summary="Fiore's pose refined on the reprojection error (docs/estimators.md)",
+    gives="X_CO",
+    make=lambda scenario, s_star: RefinedPoseEstimator(camera=scenario.assumed_camera(),
+                                                       target=scenario.target),
+    check_target=target_has_a_model)

@@ -6,6 +6,9 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
+from drake_vs.registry import EstimatorInfo
+from drake_vs.world import X_WO
+
 
 class TruePoseEstimator(LeafSystem):
     """Outputs the exact X_CO = X_WC⁻¹ · X_WO from the camera pose.
@@ -34,3 +37,8 @@ class TruePoseEstimator(LeafSystem):
 
     def _calc_X_CO(self, context, output) -> None:
         output.set_value(self._X_WC.Eval(context).InvertAndCompose(self._X_WO))
+
+
+TruePoseEstimator.estimator_info = EstimatorInfo(
+    summary="the exact pose, from the simulated camera (docs/estimators.md)", gives="X_CO",
+    make=lambda scenario, s_star: TruePoseEstimator(X_WO=X_WO), reads="X_WC")

@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Patch
 
+from drake_vs import registry
 from drake_vs.presentation.style import law_cell, law_colour, law_label, save_figure
 from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 
@@ -16,8 +17,8 @@ from drake_vs.studies.arm import ArmStudy, LimitSummary, summarise_limits
 SETS = (("sweep", "task sweeps", ""), ("random", "random poses", "//"))
 # The laws the paper says drive the camera on complex Cartesian paths (its Secs. I, VII),
 # and the one it says avoids the limits in most cases.
-COMPLEX_PATH_LAWS = ("ibvs", "partitioned")
-SHORTEST_PATH_LAW = "shortest-path"
+COMPLEX_PATH_LAWS = registry.laws_with("image")
+(SHORTEST_PATH_LAW,) = registry.laws_with("straight")
 
 
 def arm_figure(rows: list[dict], methods: list[str], stem: Path) -> list[Path]:

@@ -1,9 +1,9 @@
 """``drake-vs laws``: every law, built-in and installed, with its inputs and the estimators
 it can run on; and every estimator (docs/own-law.md)."""
 
-from drake_vs import plugins
+from drake_vs import plugins, registry
 from drake_vs.config import ConfigError, scenario_with
-from drake_vs.controllers import goal_image_px
+from drake_vs.control.goal import goal_image_px
 from drake_vs.diagram import make_controller, make_estimator
 from drake_vs.estimation import ESTIMATORS
 from drake_vs.methods import METHODS, estimators_of, law_names
@@ -29,7 +29,7 @@ def law_rows() -> list[tuple[str, str, str, str]]:
     rows = []
     installed = installed_estimates()
     for name in law_names():
-        origin = (f"built in: {METHODS[name].description}" if name in METHODS else
+        origin = (f"built in: {registry.law_info(name).summary}" if name in METHODS else
                   f"installed: {plugins.installed(plugins.LAW_GROUP)[name].value}")
         scenario = scenario_with(method=name)
         try:

@@ -7,15 +7,12 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs import metrics
-from drake_vs.geometry import (
-    interaction_matrix,
-    rotations_from_quaternions,
-    stacked_interaction_matrix,
-)
+from drake_vs import metrics, registry
+from drake_vs.geometry import rotations_from_quaternions
 from drake_vs.presentation.style import law_label, save_figure
 from drake_vs.projection import points_in_cameras
 from drake_vs.simulate import RunResult
+from drake_vs.world import X_WO
 
 TWIST_LABELS = ["v_x (m/s)", "v_y (m/s)", "v_z (m/s)", "ω_x (rad/s)", "ω_y (rad/s)",
                 "ω_z (rad/s)"]
@@ -99,25 +96,21 @@ def pixel_error(result: RunResult, axis=None):
     return figure
 
 
-# The laws whose interaction matrix ``interaction_condition`` knows.
-INTERACTION_MATRIX_LAWS = ("ibvs", "deguchi", "partitioned", "2.5d", "shortest-path", "hybrid")
-
-
 def interaction_condition(result: RunResult) -> np.ndarray | None:
     """The condition number of the law's interaction matrix at each logged step (true
-    depths), or None for a law without one (PBVS) or one this module does not know (a law
-    from outside the package).
+    depths), or None for a law that declares none (PBVS; a law from outside the package).
 
-    IBVS: the stacked L of its depth mode; Deguchi: L_ω; partitioned: its four-axis L_xy;
-    shortest-path and hybrid: L_ωxy of the control point (the object origin); 2.5-D: the
-    translation block L_v of its reference point.
+    The matrix is the law's ``LawInfo.interaction_matrix`` (drake_vs.registry): IBVS the
+    stacked L of its depth mode, Deguchi L_ω, partitioned its four-axis L_xy, shortest-path
+    and hybrid L_ωxy of the control point (the object origin), 2.5-D the translation block
+    L_v of its reference point.
     """
     scenario = result.scenario
     method = scenario.method
-    if method not in INTERACTION_MATRIX_LAWS:
+    matrix_of = (registry.law_info(method).interaction_matrix
+                 if method in registry.BUILT_IN_LAWS else None)
+    if matrix_of is None:
         return None
-    from drake_vs.diagram import X_WO
-
     R_WC = rotations_from_quaternions(result.q_WC)
     p_CP = points_in_cameras(R_WC, result.p_WC, X_WO.multiply(scenario.target.p_OP.T).T)
     p_CO = points_in_cameras(R_WC, result.p_WC, X_WO.translation()[None, :])[:, 0]
@@ -125,20 +118,7 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
     for k in range(len(result.t)):
         xy, Z = p_CP[k, :, :2] / p_CP[k, :, 2:], p_CP[k, :, 2]
         x, y = p_CO[k, :2] / p_CO[k, 2]
-        if method == "ibvs":
-            from drake_vs.control.ibvs import ibvs_interaction_matrix
-            from drake_vs.control.image_based import desired_view
-
-            xy_star, Z_star = desired_view(scenario.goal_pose(), scenario.target)
-            matrix = ibvs_interaction_matrix(xy, Z, xy_star, Z_star, scenario.ibvs_depth)
-        elif method == "deguchi":
-            matrix = stacked_interaction_matrix(xy, Z)[:, 3:]
-        elif method == "partitioned":
-            matrix = stacked_interaction_matrix(xy, Z)[:, [0, 1, 3, 4]]
-        elif method == "2.5d":
-            matrix = np.array([[-1.0, 0.0, x], [0.0, -1.0, y], [0.0, 0.0, -1.0]])
-        else:  # shortest-path and hybrid: L_ωxy, columns 4–5 of L (any depth)
-            matrix = interaction_matrix(x, y, 1.0)[:, 3:5]
+        matrix = matrix_of(scenario, xy, Z, x, y)
         values.append(np.linalg.cond(matrix) if np.all(np.isfinite(matrix)) else np.nan)
     return np.array(values)
 

@@ -24,7 +24,7 @@ from drake_vs.config import Scenario
 from drake_vs.diagram import make_diagram
 from drake_vs.errors import RenderError
 from drake_vs.files import write_text_atomically
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, estimators_of
 
 SIGNATURE_PREFIX = "<!-- drake_vs diagram structure sha256: "
 
@@ -111,8 +111,8 @@ def diagram_variants() -> dict[str, tuple[str, str]]:
     stem is the method's name for its default estimator, else ``<method>-<estimator>``."""
     return {
         method if i == 0 else f"{method}-{estimator}": (method, estimator)
-        for method, spec in METHODS.items()
-        for i, estimator in enumerate(spec.estimators or ("none",))
+        for method in METHODS
+        for i, estimator in enumerate(estimators_of(method, {}) or ("none",))
     }
 
 

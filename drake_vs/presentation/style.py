@@ -1,8 +1,9 @@
 """The one table of law names and colours, and the style every figure is written in.
 
-Every figure, report and replay names and colours a law from ``LAWS``: its name as the
-reports print it, its colour (matplotlib's Tableau palette, as hex, so the Meshcat replay
-shows the same colour as the figures) and its line marker. A law outside the table (one
+Every figure, report and replay names and colours a law from ``LAWS``, read from each law's
+``LawInfo`` (drake_vs.registry): its name as the reports print it, its colour (matplotlib's
+Tableau palette, as hex, so the Meshcat replay shows the same colour as the figures) and its
+line marker. A law outside the table (one
 named by ``package.module:Name``, or installed under a short name) is shown under its method
 string, in a colour and marker of its own: the ones its name hashes to among those no
 built-in law uses, the same in every figure and on every machine.
@@ -21,6 +22,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
 
+from drake_vs import registry
 from drake_vs.files import write_bytes_atomically
 
 
@@ -33,15 +35,9 @@ class LawStyle:
     marker: str  # matplotlib marker of its points in the sweep figures
 
 
-LAWS = {
-    "pbvs": LawStyle("PBVS", "#1f77b4", "o"),  # tab:blue
-    "shortest-path": LawStyle("shortest path (Kyrki et al.)", "#d62728", "s"),  # tab:red
-    "deguchi": LawStyle("Deguchi", "#2ca02c", "^"),  # tab:green
-    "hybrid": LawStyle("hybrid (Kyrki et al.)", "#ff7f0e", "x"),  # tab:orange
-    "ibvs": LawStyle("IBVS", "#9467bd", "v"),  # tab:purple
-    "2.5d": LawStyle("2.5-D", "#8c564b", "D"),  # tab:brown
-    "partitioned": LawStyle("partitioned", "#7f7f7f", "P"),  # tab:gray
-}
+# Each built-in law's style, as its LawInfo declares it (drake_vs.registry).
+LAWS = {name: LawStyle(info.title, info.colour, info.marker)
+        for name, info in ((name, registry.law_info(name)) for name in registry.BUILT_IN_LAWS)}
 # For laws outside LAWS: matplotlib's Tableau colours that LAWS leaves free, then darker
 # tones, and markers that LAWS does not use.
 OTHER_LAW_COLOURS = ("#e377c2", "#bcbd22", "#17becf", "#000000", "#393b79", "#637939",

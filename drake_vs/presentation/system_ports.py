@@ -5,7 +5,7 @@ from pydrake.systems.framework import LeafSystem, PortDataType
 
 from drake_vs.config import scenario_with
 from drake_vs.diagram import make_diagram
-from drake_vs.methods import METHODS
+from drake_vs.methods import METHODS, estimators_of
 
 
 def port_text(port) -> str:
@@ -27,7 +27,7 @@ def loop_systems() -> dict[str, tuple[LeafSystem, list[str]]]:
     with the laws whose loops hold it; and the arm's kinematics, from a loop on the arm."""
     found: dict[str, tuple[LeafSystem, list[str]]] = {}
     loops = [(method, scenario_with(method=method, estimator=estimator))
-             for method, spec in METHODS.items() for estimator in spec.estimators or ("none",)]
+             for method in METHODS for estimator in estimators_of(method, {}) or ("none",)]
     loops.append(("on the arm", scenario_with(method="pbvs", arm={})))
     for method, scenario in loops:
         loop = make_diagram(scenario=scenario)
