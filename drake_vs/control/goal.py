@@ -37,6 +37,13 @@ def image_law_arguments(scenario: Scenario) -> dict:
             "desired_image_points_px": goal_image_px(scenario)}
 
 
+def homography_law_arguments(scenario: Scenario) -> dict:
+    """A homography-based law's arguments: the goal, the gain, the target and d̂*."""
+    return {"X_OD": scenario.goal_pose(), "gain": scenario.law_gain(),
+            "target": scenario.target,
+            "goal_distance_estimate_m": goal_distance_estimate(scenario)}
+
+
 def goal_rotation_matrix(scenario: Scenario, xy: np.ndarray, Z: np.ndarray, x: float,
                          y: float) -> np.ndarray:
     """L_ωxy, columns 4–5 of the interaction matrix of the object origin (any depth): the

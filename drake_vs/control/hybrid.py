@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from drake_vs.control.goal import goal_distance_estimate, goal_rotation_matrix
+from drake_vs.control.goal import goal_rotation_matrix, homography_law_arguments
 from drake_vs.control.homography_based import PRINCIPAL_RAY, HomographyBasedController
 from drake_vs.control.shortest_path import MIN_ORIGIN_DEPTH_M, rotation_for_image_point
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
@@ -98,15 +98,10 @@ class HybridController(HomographyBasedController):
         return hybrid_error(estimate.H, estimate.decomposition)
 
 
-def _for_scenario(scenario) -> HybridController:
-    return HybridController(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
-                            target=scenario.target,
-                            goal_distance_estimate_m=goal_distance_estimate(scenario))
-
-
 HybridController.law_info = LawInfo(
     title="hybrid (Kyrki et al.)",
     summary="the paper's hybrid homography law (docs/laws/hybrid.md)",
-    make=_for_scenario, estimators=("homography",),
+    make=lambda scenario: HybridController(**homography_law_arguments(scenario)),
+    estimators=("homography",),
     colour="#ff7f0e", marker="x",  # tab:orange
     interaction_matrix=goal_rotation_matrix)

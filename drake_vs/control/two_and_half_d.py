@@ -21,7 +21,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 
 from drake_vs.camera import Target
-from drake_vs.control.goal import goal_distance_estimate
+from drake_vs.control.goal import homography_law_arguments
 from drake_vs.control.homography_based import PRINCIPAL_RAY, HomographyBasedController
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
 from drake_vs.geometry import DegenerateGeometryError, theta_u
@@ -116,12 +116,6 @@ class TwoAndHalfDController(HomographyBasedController):
                                     decomposition.R_CD)
 
 
-def _for_scenario(scenario) -> TwoAndHalfDController:
-    return TwoAndHalfDController(X_OD=scenario.goal_pose(), gain=scenario.law_gain(),
-                                 target=scenario.target,
-                                 goal_distance_estimate_m=goal_distance_estimate(scenario))
-
-
 def _translation_block(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: float
                        ) -> np.ndarray:
     """L_v of the reference point (here the object origin's image)."""
@@ -131,6 +125,7 @@ def _translation_block(scenario, xy: np.ndarray, Z: np.ndarray, x: float, y: flo
 TwoAndHalfDController.law_info = LawInfo(
     title="2.5-D",
     summary="2.5-D visual servoing, Malis et al. 1999 (docs/laws/two-and-half-d.md)",
-    make=_for_scenario, estimators=("homography",),
+    make=lambda scenario: TwoAndHalfDController(**homography_law_arguments(scenario)),
+    estimators=("homography",),
     colour="#8c564b", marker="D",  # tab:brown
     interaction_matrix=_translation_block)
