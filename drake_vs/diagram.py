@@ -138,7 +138,7 @@ def make_controller(scenario: Scenario) -> LeafSystem:
     Raises:
         ConfigError: when the law cannot serve the scenario's target or goal.
     """
-    if scenario.method not in registry.BUILT_IN_LAWS:
+    if scenario.method not in registry.BUILT_IN_LAWS:  # its law_info.make is not used
         return plugins.make_law(scenario.method, **scenario.law_arguments())
     try:
         return registry.law_info(scenario.method).make(scenario)

@@ -16,12 +16,31 @@ def law_names() -> list[str]:
     return list(METHODS) + [name for name in installed if name not in METHODS]
 
 
+def law_info_of(method: str) -> registry.LawInfo | None:
+    """What a law declares (drake_vs.registry): a built-in law's ``LawInfo``, or the one a
+    law from outside the package declares as its own ``law_info`` (None if it declares
+    none, or cannot be loaded)."""
+    if method in METHODS:
+        return registry.law_info(method)
+    if not plugins.is_external(method, plugins.LAW_GROUP):
+        return None
+    try:
+        found = vars(plugins.load(method, plugins.LAW_GROUP)).get("law_info")
+    except (ConfigError, TypeError):  # not loadable; no __dict__ (a partial's is its own)
+        return None
+    if not isinstance(found, registry.LawInfo) or any(
+            found is registry.law_info(name) for name in METHODS):
+        return None  # (a built-in class under another name is not that law)
+    return found
+
+
 def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
     """The built-in estimators that serve a law, its default first (none for a law that
     reads no estimate); ``law_arguments`` make a law from outside the package, once, to see
     what it reads (``Scenario.law_arguments``)."""
-    if method in METHODS:
-        return registry.law_info(method).estimators
+    info = law_info_of(method)
+    if info is not None and (method in METHODS or info.estimators):
+        return info.estimators
     return registry.estimators_giving(plugins.law_reads(method, law_arguments))
 
 

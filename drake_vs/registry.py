@@ -7,9 +7,10 @@ and ``package.module:Name`` names one directly. What a law is — its title, the
 that serve it, its colour and marker, its page, how it is made from a Scenario, and what it
 can show (an interaction matrix, the path it shapes) — is declared once, beside it, as the
 ``law_info`` attribute of its class (a ``LawInfo``; its own, so that a law derived from a
-built-in one is not taken for it); an estimator's as ``estimator_info``.
-A law from outside the package without one is shown under its method string and made from
-``Scenario.law_arguments`` (``drake_vs.plugins``).
+built-in one is not taken for it); an estimator's as ``estimator_info``. A law from outside
+the package may declare one too (``drake_vs.methods.law_info_of`` reads it); without one it
+is shown under its method string. It is made from ``Scenario.law_arguments``
+(``drake_vs.plugins``).
 """
 
 from __future__ import annotations
@@ -46,14 +47,15 @@ class LawInfo:
     """What a law is, declared beside it as its class's ``law_info``."""
 
     title: str  # in legends, titles and report tables
-    summary: str  # one line for ``drake-vs laws``, naming its page
-    # Its system for a Scenario (the loop's builder calls it).
-    make: Callable[[Any], Any]
+    summary: str = ""  # one line for ``drake-vs laws``, naming its page
+    # Its system for a Scenario (the loop's builder calls it), for a built-in law; a law from
+    # outside the package is made from ``Scenario.law_arguments`` (drake_vs.plugins).
+    make: Callable[[Any], Any] | None = None
     # The built-in estimators that serve it, its default first; () for a law that reads only
     # the image and depths.
     estimators: tuple[str, ...] = ()
-    colour: str = "#000000"  # "#rrggbb"
-    marker: str = "o"  # matplotlib marker of its points in the sweep figures
+    colour: str | None = None  # "#rrggbb"; None: one of its own (drake_vs.presentation.style)
+    marker: str | None = None  # of its points in the sweep figures; None: one of its own
     # Its interaction matrix for the conditioning panel: (scenario, xy, Z, x, y) → matrix,
     # with the normalised points xy and their depths Z, and the object origin's (x, y),
     # each in the current camera; None: it has none (PBVS).

@@ -7,8 +7,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs import metrics, registry
+from drake_vs import metrics
 from drake_vs.geometry import rotations_from_quaternions
+from drake_vs.methods import law_info_of
 from drake_vs.presentation.style import law_label, save_figure
 from drake_vs.projection import points_in_cameras
 from drake_vs.simulate import RunResult
@@ -98,7 +99,8 @@ def pixel_error(result: RunResult, axis=None):
 
 def interaction_condition(result: RunResult) -> np.ndarray | None:
     """The condition number of the law's interaction matrix at each logged step (true
-    depths), or None for a law that declares none (PBVS; a law from outside the package).
+    depths), or None for a law that declares none (PBVS; a law from outside the package
+    whose ``law_info`` declares none, or that has no ``law_info``).
 
     The matrix is the law's ``LawInfo.interaction_matrix`` (drake_vs.registry): IBVS the
     stacked L of its depth mode, Deguchi L_ω, partitioned its four-axis L_xy, shortest-path
@@ -107,8 +109,8 @@ def interaction_condition(result: RunResult) -> np.ndarray | None:
     """
     scenario = result.scenario
     method = scenario.method
-    matrix_of = (registry.law_info(method).interaction_matrix
-                 if method in registry.BUILT_IN_LAWS else None)
+    info = law_info_of(method)
+    matrix_of = info.interaction_matrix if info is not None else None
     if matrix_of is None:
         return None
     R_WC = rotations_from_quaternions(result.q_WC)

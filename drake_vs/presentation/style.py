@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 
 from drake_vs import registry
 from drake_vs.files import write_bytes_atomically
+from drake_vs.methods import law_info_of
 
 
 @dc.dataclass(frozen=True)
@@ -53,9 +54,19 @@ def _other(method: str, choices: tuple[str, ...]) -> str:
 FIGURE_RC = {"svg.hashsalt": "drake-vs"}
 
 
+def _declared(method: str) -> LawStyle | None:
+    """The style a law declares: a built-in one's (LAWS), or what a law from outside the
+    package declares in its own ``law_info`` (drake_vs.methods.law_info_of)."""
+    if method in LAWS:
+        return LAWS[method]
+    info = law_info_of(method)
+    return None if info is None else LawStyle(info.title, info.colour, info.marker)
+
+
 def law_name(method: str) -> str:
-    """The law's name as reports print it (the method string if not in LAWS)."""
-    return LAWS[method].name if method in LAWS else method
+    """The law's name as reports print it: its declared title, else its method string."""
+    declared = _declared(method)
+    return declared.name if declared is not None else method
 
 
 def figure_text(text: str) -> str:
@@ -88,12 +99,16 @@ def law_cell(method: str) -> str:
 
 def law_colour(method: str) -> str:
     """The law's colour, "#rrggbb"."""
-    return LAWS[method].colour if method in LAWS else _other(method, OTHER_LAW_COLOURS)
+    declared = _declared(method)
+    return (declared.colour if declared is not None and declared.colour
+            else _other(method, OTHER_LAW_COLOURS))
 
 
 def law_marker(method: str) -> str:
     """The law's marker in the sweep figures."""
-    return LAWS[method].marker if method in LAWS else _other(method, OTHER_LAW_MARKERS)
+    declared = _declared(method)
+    return (declared.marker if declared is not None and declared.marker
+            else _other(method, OTHER_LAW_MARKERS))
 
 
 def law_rgb(method: str) -> tuple[float, float, float]:
