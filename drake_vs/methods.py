@@ -39,9 +39,20 @@ def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
     reads no estimate); ``law_arguments`` make a law from outside the package, once, to see
     what it reads (``Scenario.law_arguments``)."""
     info = law_info_of(method)
+    if info is not None and method not in METHODS and info.estimators:
+        _check_declared_estimators(method, info.estimators)
     if info is not None and (method in METHODS or info.estimators):
-        return info.estimators
+        return tuple(info.estimators)
     return registry.estimators_giving(plugins.law_reads(method, law_arguments))
+
+
+def _check_declared_estimators(method: str, estimators: object) -> None:
+    """Raise ConfigError unless a law's own ``LawInfo.estimators`` are built-in names."""
+    known = registry.estimator_names()
+    if isinstance(estimators, str) or not all(
+            isinstance(name, str) and name in known for name in estimators):
+        raise ConfigError(f"law {method!r}: its law_info.estimators must be a tuple of "
+                          f"built-in estimators ({', '.join(known)}), got {estimators!r}")
 
 
 def check_methods(names) -> None:

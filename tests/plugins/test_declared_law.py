@@ -3,8 +3,10 @@ found everywhere through that declaration alone: ``drake-vs run`` and ``laws``, 
 estimators (the default first), the figures' styles, the conditioning panel of ``drake-vs
 plot``, ``reproduce``'s table and report, and a convergence-domain study on Dask."""
 
+import ast
 import csv
 import os
+import sys
 import textwrap
 
 import numpy as np
@@ -101,3 +103,21 @@ def test_reproduce_and_a_dask_study_find_it(declared, tmp_path, capsys):
     rows = run_domain_study(domain, results_dir=tmp_path / "domain",
                             dask=DaskConfig(workers=1))
     assert [row["estimator"] for row in rows] == ["true", "true"]
+
+
+@pytest.mark.parametrize("estimators", ['("nope",)', '"true"', "(3,)"])
+def test_a_declared_estimator_that_is_none_is_one_line(tmp_path, monkeypatch, capsys,
+                                                        estimators):
+    module = tmp_path / "wrongly_declared.py"
+    module.write_text(MODULE.replace('estimators=("true", "fiore")',
+                                     f"estimators={estimators}"), encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delitem(sys.modules, "wrongly_declared", raising=False)
+    plugins.load.cache_clear()
+    status, _, err = drake_vs(capsys, "run", "--method", "wrongly_declared:TriplePbvs",
+                              "--task", "optical-axis-rotation", "--amount", "90")
+    assert status == 2
+    assert err.splitlines() == [
+        "drake-vs: error: law 'wrongly_declared:TriplePbvs': its law_info.estimators must "
+        "be a tuple of built-in estimators (fiore, true, refined, homography, none), got "
+        f"{ast.literal_eval(estimators)!r}"]
