@@ -26,9 +26,8 @@ from typing import Any
 from drake_vs.errors import ConfigError
 
 _received = 0  # SIGINTs received while counting_ctrl_c was active
-_counting = 0  # how many counting_ctrl_c are active (nested runs)
 _stop = threading.Event()
-_stop_error: list[BaseException] = []  # what raise_if_stop_requested raises (none: Ctrl-C)
+_stop_error: BaseException | None = None  # what raise_if_stop_requested raises (None: Ctrl-C)
 
 
 def _count_then_interrupt(signum, frame) -> None:
@@ -45,17 +44,28 @@ def _in_main_thread() -> bool:
 def counting_ctrl_c() -> Iterator[None]:
     """Count SIGINTs during the block (in the main thread, over Python's default handler;
     a program's own handler is left alone)."""
-    global _counting
     if not _in_main_thread() or signal.getsignal(signal.SIGINT) not in (
             signal.default_int_handler, _count_then_interrupt):
         yield
         return
     previous = signal.signal(signal.SIGINT, _count_then_interrupt)
-    _counting += 1
     try:
         yield
     finally:
-        _counting -= 1
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def sigint_ignored() -> Iterator[None]:
+    """Ctrl-C ignored in this block (in the main thread): processes started in it begin with
+    it ignored, and a wait in it is not cut short."""
+    if not _in_main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
         signal.signal(signal.SIGINT, previous)
 
 
@@ -70,7 +80,7 @@ def is_ctrl_c(since: int) -> bool:
     if not _in_main_thread():
         return False
     handler = signal.getsignal(signal.SIGINT)
-    if handler is _count_then_interrupt and _counting:
+    if handler is _count_then_interrupt:  # installed only while counting_ctrl_c is active
         return _received > since
     return handler is not signal.SIG_IGN
 
@@ -99,19 +109,21 @@ def call_plug_in(function: Callable[[], Any], failure: Callable[[BaseException],
 def request_stop(error: BaseException | None = None) -> None:
     """Ask the run under way, in whichever thread, to stop at its next step: it raises
     ``error`` (None: KeyboardInterrupt, for a Ctrl-C that the main thread received)."""
-    _stop_error[:] = [error] if error is not None else []
+    global _stop_error
+    _stop_error = error
     _stop.set()
 
 
 def clear_stop() -> None:
     """Forget a stop that was asked for (the call it was for has ended)."""
+    global _stop_error
     _stop.clear()
-    _stop_error.clear()
+    _stop_error = None
 
 
 def raise_if_stop_requested() -> None:
     """Raise what ``request_stop`` was given, in a run that it asked to stop."""
     if _stop.is_set():
-        if _stop_error:
-            raise _stop_error[0]
+        if _stop_error is not None:
+            raise _stop_error
         raise KeyboardInterrupt("the run was stopped by a Ctrl-C in the main thread")

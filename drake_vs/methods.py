@@ -39,9 +39,10 @@ def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
     reads no estimate); ``law_arguments`` make a law from outside the package, once, to see
     what it reads (``Scenario.law_arguments``)."""
     info = law_info_of(method)
-    if info is not None and method not in METHODS and info.estimators:
+    if method in METHODS:
+        return info.estimators
+    if info is not None and info.estimators:  # a law from outside that names its own
         _check_declared_estimators(method, info.estimators)
-    if info is not None and (method in METHODS or info.estimators):
         return tuple(info.estimators)
     return registry.estimators_giving(plugins.law_reads(method, law_arguments))
 

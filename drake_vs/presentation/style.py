@@ -3,10 +3,10 @@
 Every figure, report and replay names and colours a law from ``LAWS``, read from each law's
 ``LawInfo`` (drake_vs.registry): its name as the reports print it, its colour (matplotlib's
 Tableau palette, as hex, so the Meshcat replay shows the same colour as the figures) and its
-line marker. A law outside the table (one
-named by ``package.module:Name``, or installed under a short name) is shown under its method
-string, in a colour and marker of its own: the ones its name hashes to among those no
-built-in law uses, the same in every figure and on every machine.
+line marker. A law from outside the package (one named by ``package.module:Name``, or
+installed under a short name) is shown as its own ``law_info`` declares, if it has one; what
+it leaves out, under its method string, in a colour and marker of its own: the ones its name
+hashes to among those no built-in law uses, the same in every figure and on every machine.
 """
 
 import dataclasses as dc
@@ -36,7 +36,7 @@ class LawStyle:
     marker: str  # matplotlib marker of its points in the sweep figures
 
 
-# Each built-in law's style, as its LawInfo declares it (drake_vs.registry).
+# Each built-in law's style, as its LawInfo declares it (drake_vs.registry), for reading.
 LAWS = {name: LawStyle(info.title, info.colour, info.marker)
         for name, info in ((name, registry.law_info(name)) for name in registry.BUILT_IN_LAWS)}
 # For laws outside LAWS: matplotlib's Tableau colours that LAWS leaves free, then darker
@@ -54,19 +54,11 @@ def _other(method: str, choices: tuple[str, ...]) -> str:
 FIGURE_RC = {"svg.hashsalt": "drake-vs"}
 
 
-def _declared(method: str) -> LawStyle | None:
-    """The style a law declares: a built-in one's (LAWS), or what a law from outside the
-    package declares in its own ``law_info`` (drake_vs.methods.law_info_of)."""
-    if method in LAWS:
-        return LAWS[method]
-    info = law_info_of(method)
-    return None if info is None else LawStyle(info.title, info.colour, info.marker)
-
-
 def law_name(method: str) -> str:
-    """The law's name as reports print it: its declared title, else its method string."""
-    declared = _declared(method)
-    return declared.name if declared is not None else method
+    """The law's name as reports print it: its declared title (drake_vs.methods.law_info_of),
+    else its method string."""
+    info = law_info_of(method)
+    return info.title if info is not None else method
 
 
 def figure_text(text: str) -> str:
@@ -99,16 +91,16 @@ def law_cell(method: str) -> str:
 
 def law_colour(method: str) -> str:
     """The law's colour, "#rrggbb"."""
-    declared = _declared(method)
-    return (declared.colour if declared is not None and declared.colour
-            else _other(method, OTHER_LAW_COLOURS))
+    info = law_info_of(method)
+    return info.colour if info is not None and info.colour else _other(method,
+                                                                      OTHER_LAW_COLOURS)
 
 
 def law_marker(method: str) -> str:
     """The law's marker in the sweep figures."""
-    declared = _declared(method)
-    return (declared.marker if declared is not None and declared.marker
-            else _other(method, OTHER_LAW_MARKERS))
+    info = law_info_of(method)
+    return info.marker if info is not None and info.marker else _other(method,
+                                                                      OTHER_LAW_MARKERS)
 
 
 def law_rgb(method: str) -> tuple[float, float, float]:

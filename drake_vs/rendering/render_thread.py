@@ -2,12 +2,11 @@
 and run (docs/camera-realism.md#rendered-images)."""
 
 import queue
-import signal
 import threading
 from collections.abc import Callable
 from typing import Any
 
-from drake_vs.interrupts import clear_stop, request_stop
+from drake_vs.interrupts import clear_stop, request_stop, sigint_ignored
 
 
 class _RenderThread:
@@ -57,15 +56,12 @@ def _wait_for_the_call(ended: threading.Event) -> None:
     """Stop the call in the rendering thread and wait for it to end, further Ctrl-Cs
     ignored: a program that ends while VTK renders in another thread aborts. (An event, not
     the result queue: the Ctrl-C may have come just after the result was taken.)"""
-    main = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
-    request_stop()
-    try:
-        ended.wait()
-    finally:
-        clear_stop()
-        if main:
-            signal.signal(signal.SIGINT, previous)
+    with sigint_ignored():
+        request_stop()
+        try:
+            ended.wait()
+        finally:
+            clear_stop()
 
 
 _RENDER_THREAD = _RenderThread()

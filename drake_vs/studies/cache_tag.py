@@ -11,6 +11,7 @@ import contextlib
 from pathlib import Path
 
 from drake_vs.errors import ConfigError
+from drake_vs.files import write_text_atomically
 
 TAG_NAME = "CACHEDIR.TAG"
 # The specification's first line, which a tag must start with.
@@ -23,8 +24,6 @@ def tag_folder(folder: Path) -> None:
     """Mark ``folder`` as a run store, unless it is marked already or cannot be written."""
     tag = Path(folder) / TAG_NAME
     if not tag.is_file():
-        from drake_vs.files import write_text_atomically
-
         with contextlib.suppress(ConfigError, OSError):  # a read-only cache is still read
             write_text_atomically(tag, TAG_TEXT, create_parents=False)
 

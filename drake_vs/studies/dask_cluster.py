@@ -25,13 +25,13 @@ from distributed.comm.addressing import parse_host_port
 from distributed.scheduler import KilledWorker
 
 from drake_vs.errors import ConfigError
+from drake_vs.interrupts import sigint_ignored
 from drake_vs.studies.executors import Job, Result, run_batch
 from drake_vs.studies.watchdog import (
     STALL_WARNING_S,
     StallPolicy,
     StudyStoppedError,
     Watchdog,
-    sigint_ignored,
 )
 
 # A LocalCluster worker's memory policy: never spill (a run's result is a small record, there

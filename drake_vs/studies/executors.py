@@ -25,10 +25,10 @@ from typing import Protocol
 import numpy as np
 from tqdm import tqdm
 
-from drake_vs import plugins
 from drake_vs.diagram import check_buildable
 from drake_vs.errors import ConfigError
 from drake_vs.files import check_writable_folder
+from drake_vs.interrupts import sigint_ignored
 from drake_vs.simulate import run
 from drake_vs.studies.cache_tag import check_not_in_a_cache
 from drake_vs.studies.specs import RunSpec
@@ -39,7 +39,6 @@ from drake_vs.studies.watchdog import (
     StudyStoppedError,
     Watchdog,
     die_with_parent,
-    sigint_ignored,
     watching,
 )
 
@@ -269,8 +268,6 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
         scenario = group[0].spec.scenario()
         scenario.validate()
         check_buildable(scenario)
-        plugins.check_current(scenario.method, plugins.LAW_GROUP)
-        plugins.check_current(scenario.estimator, plugins.ESTIMATOR_GROUP)
     if missing:  # a read-only cache is named now, not after the first batch
         check_writable_folder(store.folder)
     stored = 0

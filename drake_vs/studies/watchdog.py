@@ -20,6 +20,7 @@ import time
 from collections.abc import Callable, Iterator
 
 from drake_vs.errors import ConfigError
+from drake_vs.interrupts import clear_stop, request_stop
 
 # The stall warning's floor, seconds: the default of StallPolicy.warn_s and
 # DaskConfig.stall_warning_s.
@@ -123,8 +124,6 @@ def watching(watchdog: Watchdog) -> Iterator[None]:
     thread (which calls ``watchdog.finished``): its warnings come while a run goes on, and
     its stop ends the run under way at its next step (drake_vs.interrupts.request_stop), as
     a StudyStalledError."""
-    from drake_vs.interrupts import clear_stop, request_stop
-
     ended = threading.Event()
 
     def watch() -> None:
@@ -154,17 +153,3 @@ def die_with_parent(parent: int) -> None:
             ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
     if os.getppid() != parent:  # the parent ended before the signal was asked for
         os._exit(1)
-
-
-@contextlib.contextmanager
-def sigint_ignored() -> Iterator[None]:
-    """Ctrl-C ignored in this block (in the main thread), so the processes started in it
-    begin with it ignored."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
