@@ -14,9 +14,9 @@ import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from drake_vs.config.tasks import TASKS
 from drake_vs.presentation.reproduce import figure_stem
 from drake_vs.studies.benchmark import Study
-from drake_vs.tasks import TASKS
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

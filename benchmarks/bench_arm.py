@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 from drake_vs import run_task
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
 from drake_vs.studies.arm import ArmStudy, run_arm_study, scaled_scene
 from drake_vs.studies.benchmark import Study
 

@@ -24,8 +24,9 @@ from pydrake.systems.framework import (
     WitnessFunctionDirection,
 )
 
-from drake_vs import Scenario, metrics, run_task
-from drake_vs.diagram import make_diagram
+from drake_vs import Scenario, run_task
+from drake_vs.loop.diagram import make_diagram
+from drake_vs.simulation import metrics
 
 
 def closed_form_time(amount_deg: float) -> float:

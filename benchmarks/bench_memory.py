@@ -41,7 +41,7 @@ def main() -> None:
     overrides: dict = {"estimator": "true"} if args.law in ("pbvs", "shortest-path") else {}
     amounts = np.linspace(5.0, 60.0, 12)
     if args.arm:
-        from drake_vs.config import load_scenario
+        from drake_vs.config.scenario import load_scenario
 
         scene = load_scenario(filename=ARM_SCENE)
         overrides |= {"arm": {}, "target": {"points_O": scene.target.points_O},

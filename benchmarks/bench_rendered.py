@@ -17,12 +17,12 @@ import time
 import numpy as np
 from pydrake.math import RigidTransform
 
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.config import scenario_with
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.scenario import scenario_with
+from drake_vs.config.tasks import initial_pose
 from drake_vs.rendering.dots import detect_blobs, match_dots
 from drake_vs.rendering.scene import TargetView
-from drake_vs.simulate import run, runner_for
-from drake_vs.tasks import initial_pose
+from drake_vs.simulation.simulate import run, runner_for
 
 CAMERAS = {
     "1024 x 1024 (standard)": {},

@@ -23,8 +23,8 @@ COMMANDS = {
     "drake-vs --help": [DRAKE_VS, "--help"],
     "drake-vs --version": [DRAKE_VS, "--version"],
     "drake-vs run --help": [DRAKE_VS, "run", "--help"],
-    "import drake_vs.simulate (the simulating code)": [
-        sys.executable, "-c", "import drake_vs.simulate"],
+    "import drake_vs.simulation.simulate (the simulating code)": [
+        sys.executable, "-c", "import drake_vs.simulation.simulate"],
 }
 
 

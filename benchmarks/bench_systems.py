@@ -13,7 +13,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control import (
     DeguchiController,
     HybridController,
@@ -29,8 +29,8 @@ from drake_vs.estimation import (
     RefinedPoseEstimator,
     TruePoseEstimator,
 )
-from drake_vs.kinematics import CameraKinematics
-from drake_vs.projection import CameraProjection, points_in_camera, project
+from drake_vs.plant.kinematics import CameraKinematics
+from drake_vs.plant.projection import CameraProjection, points_in_camera, project
 
 CAMERA, TARGET = PinholeCamera(), Target()
 X_OD = RigidTransform([0.0, 0.0, -1.5])

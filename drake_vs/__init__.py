@@ -12,10 +12,10 @@ import importlib
 # Public name → the module that defines it.
 _EXPORTS = {
     "ConfigError": "drake_vs.errors",
-    "RunResult": "drake_vs.simulate",
-    "Scenario": "drake_vs.config",
-    "load_scenario": "drake_vs.config",
-    "run": "drake_vs.simulate",
+    "RunResult": "drake_vs.simulation.simulate",
+    "Scenario": "drake_vs.config.scenario",
+    "load_scenario": "drake_vs.config.scenario",
+    "run": "drake_vs.simulation.simulate",
     "run_task": "drake_vs.api",
 }
 

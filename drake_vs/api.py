@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from drake_vs.config import scenario_with
-from drake_vs.simulate import RunResult, run
+from drake_vs.config.scenario import scenario_with
+from drake_vs.simulation.simulate import RunResult, run
 
 
 def run_task(method: str, task: str, amount: float, **overrides: Any) -> RunResult:

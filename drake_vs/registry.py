@@ -2,15 +2,15 @@
 
 A built-in law or estimator is registered by one line below: its name and the
 ``package.module:Name`` of its class, loaded only when needed (``drake-vs --help`` imports
-no law). An installed package registers its own by an entry point (``drake_vs.plugins``),
+no law). An installed package registers its own by an entry point (``drake_vs.loop.plugins``),
 and ``package.module:Name`` names one directly. What a law is — its title, the estimators
 that serve it, its colour and marker, its page, how it is made from a Scenario, and what it
 can show (an interaction matrix, the path it shapes) — is declared once, beside it, as the
 ``law_info`` attribute of its class (a ``LawInfo``; its own, so that a law derived from a
 built-in one is not taken for it); an estimator's as ``estimator_info``. A law from outside
-the package may declare one too (``drake_vs.methods.law_info_of`` reads it); without one it
+the package may declare one too (``drake_vs.loop.methods.law_info_of`` reads it); without one it
 is shown under its method string. It is made from ``Scenario.law_arguments``
-(``drake_vs.plugins``).
+(``drake_vs.loop.plugins``).
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ class LawInfo:
     title: str  # in legends, titles and report tables
     summary: str = ""  # one line for ``drake-vs laws``, naming its page
     # Its system for a Scenario (the loop's builder calls it), for a built-in law; a law from
-    # outside the package is made from ``Scenario.law_arguments`` (drake_vs.plugins).
+    # outside the package is made from ``Scenario.law_arguments`` (drake_vs.loop.plugins).
     make: Callable[[Any], Any] | None = None
     # The built-in estimators that serve it, its default first; () for a law that reads only
     # the image and depths.

@@ -8,7 +8,7 @@ import pytest
 from pydrake.math import RotationMatrix
 
 from drake_vs import run_task
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
 from drake_vs.studies.arm import scaled_scene
 
 SCALE = 0.3  # the scene the arm study uses: everything below is inside the PUMA's reach
@@ -114,7 +114,7 @@ def test_differential_ik_holds_the_limit_and_the_camera_stops_following():
 def test_the_arm_scene_file_is_the_arm_studys_scaled_scene():
     from pathlib import Path
 
-    from drake_vs.config import load_scenario
+    from drake_vs.config.scenario import load_scenario
 
     path = Path(__file__).resolve().parents[1] / "experiments" / "arm_scene.yaml"
     scenario = load_scenario(filename=path)

@@ -7,7 +7,7 @@ import pytest
 from support import reference_loop
 
 from drake_vs import run_task
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
 from drake_vs.geometry import rotations_from_quaternions
 
 LAWS = ["pbvs", "shortest-path"]

@@ -3,8 +3,8 @@
 import pytest
 
 from drake_vs import ConfigError, Scenario, load_scenario, run_task
-from drake_vs.config import scenario_with
-from drake_vs.diagram import check_buildable
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.diagram import check_buildable
 
 YAML = """
 method: pbvs

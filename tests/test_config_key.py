@@ -8,8 +8,8 @@ from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_dump_typed
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from drake_vs.config import Scenario, load_scenario, scenario_with
-from drake_vs.config_key import config_key
+from drake_vs.config.keys import config_key
+from drake_vs.config.scenario import Scenario, load_scenario, scenario_with
 
 CHANGES = [
     {"gain": 1.0 + 1e-15},

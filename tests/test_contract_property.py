@@ -17,11 +17,11 @@ from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pydrake.common.yaml import yaml_dump
 
-from drake_vs.config import ConfigError, load_scenario, scenario_with
-from drake_vs.methods import METHODS
-from drake_vs.metrics import TERMINATIONS
-from drake_vs.simulate import run
-from drake_vs.tasks import TASKS
+from drake_vs.config.scenario import ConfigError, load_scenario, scenario_with
+from drake_vs.config.tasks import TASKS
+from drake_vs.loop.methods import METHODS
+from drake_vs.simulation.metrics import TERMINATIONS
+from drake_vs.simulation.simulate import run
 
 CONTRACT = settings(max_examples=80, deadline=None, database=None, print_blob=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -4,8 +4,8 @@ name, and declares what the registry promises."""
 import pytest
 
 from drake_vs import registry
-from drake_vs.config import scenario_with
-from drake_vs.methods import METHODS
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.methods import METHODS
 
 # What the servo loop can feed a controller: the estimators' outputs and the camera's.
 SOURCES = {"X_CO", "homography", "image_points", "depths"}
@@ -39,7 +39,7 @@ def test_a_law_derived_from_a_built_in_one_is_not_taken_for_it():
     # Chatty derives from PbvsController, whose law_info it inherits but does not declare.
     from support.bad_laws import Chatty
 
-    from drake_vs.diagram import make_controller
+    from drake_vs.loop.diagram import make_controller
     from drake_vs.presentation.style import law_colour, law_name
 
     method = "support.bad_laws:Chatty"

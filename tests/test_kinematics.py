@@ -10,7 +10,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_vs.geometry import skew
-from drake_vs.kinematics import CameraKinematics
+from drake_vs.plant.kinematics import CameraKinematics
 
 
 def se3_exp(V_C: np.ndarray, t: float) -> np.ndarray:

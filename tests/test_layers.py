@@ -93,7 +93,8 @@ def test_every_import_points_downward():
 
 
 def test_the_layers_are_what_the_readme_says():
-    assert layer("drake_vs.simulate") == layer("drake_vs.control.pbvs") == LAYERS["core"]
+    assert layer("drake_vs.simulation.simulate") == LAYERS["core"]
+    assert layer("drake_vs.control.pbvs") == LAYERS["core"]
     assert "drake_vs.studies.benchmark" in MODULES
     assert layer("drake_vs.studies.benchmark") == LAYERS["studies"]
     assert layer("drake_vs.presentation.figures") == LAYERS["presentation"]

@@ -60,8 +60,8 @@ def test_help_and_version_load_no_heavy_library(argv):
 
 
 def test_the_help_still_names_the_laws_tasks_and_experiments():
-    from drake_vs.methods import METHODS
-    from drake_vs.tasks import TASKS
+    from drake_vs.config.tasks import TASKS
+    from drake_vs.loop.methods import METHODS
 
     _, run_help = probe("run", "--help")
     _, experiment_help = probe("experiment", "--help")

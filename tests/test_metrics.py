@@ -5,7 +5,7 @@ import pytest
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RotationMatrix
 
-from drake_vs import metrics
+from drake_vs.simulation import metrics
 
 
 def test_pixel_errors_and_mean():
@@ -68,7 +68,7 @@ def test_max_of_defined_skips_nan_and_gives_nan_for_none():
     import math
     import warnings
 
-    from drake_vs.metrics import max_of_defined
+    from drake_vs.simulation.metrics import max_of_defined
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # numpy's nanmax would warn on an all-NaN slice

@@ -11,7 +11,7 @@ import pytest
 from support.own_law import drake_vs
 
 from drake_vs import ConfigError
-from drake_vs.config import load_scenario, scenario_with
+from drake_vs.config.scenario import load_scenario, scenario_with
 from drake_vs.files import OutputPathError
 from drake_vs.studies.cache_tag import TAG_NAME, TAG_SIGNATURE
 from drake_vs.studies.executors import InProcess, run_specs

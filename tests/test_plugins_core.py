@@ -1,4 +1,4 @@
-"""Laws and estimators from outside the package (drake_vs.plugins, docs/own-law.md): the
+"""Laws and estimators from outside the package (drake_vs.loop.plugins, docs/own-law.md): the
 arguments a factory gets, short names from entry points, the estimate a law needs, and the
 cache key that covers a law's own code."""
 
@@ -10,10 +10,10 @@ import textwrap
 import numpy as np
 import pytest
 
-from drake_vs import plugins
-from drake_vs.config import ConfigError, scenario_with
-from drake_vs.diagram import check_buildable
-from drake_vs.simulate import run
+from drake_vs.config.scenario import ConfigError, scenario_with
+from drake_vs.loop import plugins
+from drake_vs.loop.diagram import check_buildable
+from drake_vs.simulation.simulate import run
 from drake_vs.studies.specs import RunSpec, setup_text
 from drake_vs.studies.store import code_fingerprint, run_key
 

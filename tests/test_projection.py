@@ -4,8 +4,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.projection import CameraProjection
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.plant.projection import CameraProjection
 
 
 def evaluate(X_WC, target=None):

@@ -9,12 +9,12 @@ from support import reference_laws, reference_loop
 from support.reference_loop import X_WD, pose_from_state, rot_y, rot_z, trans
 
 from drake_vs import Scenario, run_task
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.control.deguchi import deguchi_velocity
 from drake_vs.control.ibvs import IbvsController, ibvs_velocity
 from drake_vs.control.partitioned import PartitionedController, partitioned_velocity
 from drake_vs.geometry import rotations_from_quaternions
-from drake_vs.projection import points_in_camera
+from drake_vs.plant.projection import points_in_camera
 
 TIGHT = {"simulator_config": {"accuracy": 1e-9}}
 #: The estimator that gives each law exactly what its reference uses: the true pose for

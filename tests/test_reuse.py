@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_vs.config import load_scenario, scenario_with
-from drake_vs.diagram import make_diagram
-from drake_vs.simulate import ServoRunner, loop_key, run, runner_for
+from drake_vs.config.scenario import load_scenario, scenario_with
+from drake_vs.loop.diagram import make_diagram
+from drake_vs.simulation.simulate import ServoRunner, loop_key, run, runner_for
 
 ARM_SCENE = Path(__file__).resolve().parents[1] / "experiments" / "arm_scene.yaml"
 # (task, amount) starts run through one loop in this order; the 180° optical-axis rotation

@@ -1,4 +1,4 @@
-"""The accuracy columns of a run's summary (drake_vs.run_result): the final pose error and
+"""The accuracy columns of a run's summary (drake_vs.simulation.result): the final pose error and
 the camera's measurement error over its frames."""
 
 import numpy as np

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from drake_vs import cli
-from drake_vs.config import ConfigError, Scenario, load_scenario, scenario_with
-from drake_vs.simulate import run
+from drake_vs.config.scenario import ConfigError, Scenario, load_scenario, scenario_with
+from drake_vs.simulation.simulate import run
 
 
 def _one_line_error(make) -> str:
@@ -87,7 +87,7 @@ def test_a_cost_without_bound_is_refused_naming_the_field_and_the_limit():
 
 def test_the_estimate_counts_what_a_run_logs():
     # 30 s at 1 ms frames: 30,000 steps; a latency just under and just over the memory limit.
-    from drake_vs.cost import BYTES_PER_VALUE
+    from drake_vs.config.cost import BYTES_PER_VALUE
     points = len(Scenario().target.points_O)
     per_frame = 3 * points * BYTES_PER_VALUE
     per_step = (1 + 7 + 2 * points + 6) * BYTES_PER_VALUE

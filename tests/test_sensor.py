@@ -9,8 +9,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
 
 from drake_vs import ConfigError, run_task
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.projection import CameraProjection, points_in_camera, project
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.plant.projection import CameraProjection, points_in_camera, project
 
 X_WC = RigidTransform([0.05, -0.02, -1.5])
 

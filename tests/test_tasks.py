@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from drake_vs.tasks import TASKS, check_task, initial_pose
+from drake_vs.config.tasks import TASKS, check_task, initial_pose
 
 X_WD = RigidTransform([0.0, 0.0, -1.5])
 X_WO = RigidTransform()

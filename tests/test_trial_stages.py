@@ -1,5 +1,5 @@
 """Degenerate geometry at a trial stage of a step: the step is rejected, never the run
-(drake_vs.trial_stages), and a state-only output never keeps a rejected trial's value."""
+(drake_vs.plant.trial_stages), and a state-only output never keeps a rejected trial's value."""
 
 import contextlib
 import math
@@ -12,11 +12,11 @@ from pydrake.math import RigidTransform
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 
-from drake_vs.config import load_scenario, scenario_with
+from drake_vs.config.scenario import load_scenario, scenario_with
 from drake_vs.geometry import DegenerateGeometryError
-from drake_vs.kinematics import CameraKinematics, pose_from_state
-from drake_vs.simulate import ServoRunner, run
-from drake_vs.trial_stages import TrialStages
+from drake_vs.plant.kinematics import CameraKinematics, pose_from_state
+from drake_vs.plant.trial_stages import TrialStages
+from drake_vs.simulation.simulate import ServoRunner, run
 
 
 class _ApproachPlane(LeafSystem):

@@ -26,7 +26,7 @@ def _write(path: Path, text: str) -> None:
 
 
 def write_yaml_reference() -> None:
-    from drake_vs.config import Scenario
+    from drake_vs.config.scenario import Scenario
     from drake_vs.presentation.config_reference import reference_markdown
     from drake_vs.studies.benchmark import Study
     from drake_vs.studies.study_file import StudyFile
@@ -48,7 +48,7 @@ def write_law_galleries() -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from drake_vs.methods import METHODS
+    from drake_vs.loop.methods import METHODS
     from drake_vs.presentation.law_gallery import gallery_figure, gallery_runs, gallery_table
 
     for method in METHODS:

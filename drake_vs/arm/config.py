@@ -6,7 +6,7 @@ import numbers
 
 from pydrake.common.schema import Transform
 
-from drake_vs.config_types import fixed_pose
+from drake_vs.config.fields import fixed_pose
 
 MAPPINGS = ("dls", "dik")
 

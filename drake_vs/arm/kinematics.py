@@ -9,8 +9,8 @@ from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSys
 
 from drake_vs.arm.mapping import damped_least_squares, differential_ik, dik_parameters
 from drake_vs.arm.model import ArmModel
-from drake_vs.kinematics import pose_state, state_prerequisites
-from drake_vs.trial_stages import TrialStages
+from drake_vs.plant.kinematics import pose_state, state_prerequisites
+from drake_vs.plant.trial_stages import TrialStages
 
 
 class ArmKinematics(LeafSystem):

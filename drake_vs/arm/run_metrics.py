@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_vs import metrics
 from drake_vs.arm.metrics import (
     ArmMetrics,
     joint_limit_margins,
@@ -14,7 +13,8 @@ from drake_vs.arm.metrics import (
     tracking_errors,
 )
 from drake_vs.arm.model import ArmModel
-from drake_vs.dense_output import hermite
+from drake_vs.simulation import metrics
+from drake_vs.simulation.dense_output import hermite
 
 
 def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,

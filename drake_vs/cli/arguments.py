@@ -9,9 +9,9 @@ import math
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from drake_vs.methods import METHODS
+from drake_vs.config.tasks import TASKS
+from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
-from drake_vs.tasks import TASKS
 
 DESCRIPTION = ("The ``drake-vs`` command line: a thin front end over the library "
                "(docs/command-line.md).")

@@ -10,17 +10,17 @@ import sys
 from typing import TYPE_CHECKING
 
 from drake_vs.errors import ConfigError
-from drake_vs.methods import METHODS
+from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
 
 if TYPE_CHECKING:
-    from drake_vs.config import Scenario
-    from drake_vs.simulate import RunResult
+    from drake_vs.config.scenario import Scenario
+    from drake_vs.simulation.simulate import RunResult
     from drake_vs.studies.benchmark import Study
 
 
 def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
-    from drake_vs.config import Scenario, load_scenario, scenario_with
+    from drake_vs.config.scenario import Scenario, load_scenario, scenario_with
 
     scenario = load_scenario(filename=args.config) if args.config else Scenario()
     for text in args.overrides:
@@ -48,7 +48,7 @@ def plot_command(args: argparse.Namespace) -> int:
     """``drake-vs plot``: one run's plots, as PNG and SVG."""
     from drake_vs.presentation.camera_views import check_view_times
     from drake_vs.presentation.plots import write_plots
-    from drake_vs.simulate import run
+    from drake_vs.simulation.simulate import run
 
     methods = _methods(args)
     if len(methods) != 1:
@@ -69,7 +69,7 @@ def replay_command(args: argparse.Namespace) -> int:
     """``drake-vs replay``: a 3-D replay of runs as one HTML file."""
     from drake_vs.files import check_output_path
     from drake_vs.presentation.replay import write_replay
-    from drake_vs.simulate import run
+    from drake_vs.simulation.simulate import run
 
     methods = _methods(args)
     if not methods:
@@ -99,7 +99,7 @@ def _print_result(result: RunResult) -> None:
 
 def run_command(args: argparse.Namespace) -> int:
     """``drake-vs run``: one law on one task; prints the metrics."""
-    from drake_vs.simulate import run
+    from drake_vs.simulation.simulate import run
 
     if args.json:  # stdout is one JSON object: what a law or estimator prints goes to stderr
         with contextlib.redirect_stdout(sys.stderr):
@@ -112,7 +112,7 @@ def run_command(args: argparse.Namespace) -> int:
 
 def diagrams_command(args: argparse.Namespace) -> int:
     """``drake-vs diagrams``: each loop's diagram as SVG (``--check``: exit 1 if stale)."""
-    from drake_vs.presentation.render import stale_method_diagrams, write_method_diagrams
+    from drake_vs.presentation.diagram_svg import stale_method_diagrams, write_method_diagrams
 
     _check_out(args.out)
     if args.check:
@@ -139,10 +139,10 @@ def laws_command(args: argparse.Namespace) -> int:
 
 def showcase_command(args: argparse.Namespace) -> int:
     """``drake-vs showcase``: every law on every task at one amount, and the diagrams."""
-    from drake_vs.config import scenario_with
+    from drake_vs.config.scenario import scenario_with
+    from drake_vs.presentation.diagram_svg import write_method_diagrams
     from drake_vs.presentation.law_gallery import SHOWCASE_AMOUNTS
-    from drake_vs.presentation.render import write_method_diagrams
-    from drake_vs.simulate import run
+    from drake_vs.simulation.simulate import run
 
     _check_out(args.out)
     columns = ("time_to_convergence_s", "max_feature_excursion_px", "max_camera_excursion_m",

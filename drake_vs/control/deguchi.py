@@ -15,7 +15,7 @@ from numba import njit
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control.goal import image_law_arguments
 from drake_vs.control.image_based import ImageBasedController
 from drake_vs.geometry import (

@@ -9,9 +9,9 @@ import numpy as np
 
 from drake_vs.control.homography_based import plane_distance_from_goal
 from drake_vs.geometry import interaction_matrix
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 
-# A drake_vs.config.Scenario: configuration lies above the systems, which read it only.
+# A drake_vs.config.scenario.Scenario: configuration lies above the systems, which read it only.
 Scenario = Any
 
 

@@ -9,7 +9,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.control.pose_based import check_gain
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate
 

@@ -6,7 +6,7 @@ import numpy as np
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control.pose_based import check_gain
 from drake_vs.estimation.fiore import check_image_points
 from drake_vs.geometry import normalised_pixels

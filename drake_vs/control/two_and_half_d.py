@@ -20,7 +20,7 @@ import math
 import numpy as np
 from pydrake.math import RigidTransform
 
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.control.goal import homography_law_arguments
 from drake_vs.control.homography_based import PRINCIPAL_RAY, HomographyBasedController
 from drake_vs.estimation.homography import HomographyDecomposition, HomographyEstimate

@@ -1,7 +1,7 @@
 """Pose estimators: systems whose output estimates the target's pose (or the homography)."""
 
 from drake_vs import registry
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose
 from drake_vs.estimation.homography import (
     HomographyDecomposition,

@@ -17,7 +17,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.geometry import DegenerateGeometryError, normalised_pixels
 from drake_vs.registry import EstimatorInfo
 

@@ -15,7 +15,7 @@ import dataclasses as dc
 import numpy as np
 from numba import njit
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
 from drake_vs.geometry import DegenerateGeometryError
 
 # Relative singular-value level below which a point configuration has lost rank.

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
 from drake_vs.estimation.fiore import (
     FioreModel,
     FiorePoseEstimator,

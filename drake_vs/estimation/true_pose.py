@@ -6,8 +6,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
+from drake_vs.plant.world import X_WO
 from drake_vs.registry import EstimatorInfo
-from drake_vs.world import X_WO
 
 
 class TruePoseEstimator(LeafSystem):

@@ -9,7 +9,7 @@ from drake_vs.errors import ConfigError
 from drake_vs.presentation.replay_view import sample_at
 from drake_vs.presentation.style import law_label
 from drake_vs.rendering.scene import TargetView
-from drake_vs.simulate import RunResult
+from drake_vs.simulation.simulate import RunResult
 
 # How many views when no times are chosen: evenly from the start to the end of the run.
 DEFAULT_VIEWS = 4

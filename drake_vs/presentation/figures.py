@@ -5,9 +5,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
+from drake_vs.config.tasks import TASKS
 from drake_vs.presentation.style import law_colour, law_label, law_marker, save_figure
-from drake_vs.tasks import TASKS
 
 # The paper's figure number of each task, and the metrics it plots.
 FIGURES = {

@@ -3,10 +3,10 @@ features and its metrics (the figure of each law's page in docs/laws/)."""
 
 import matplotlib.pyplot as plt
 
-from drake_vs.config import scenario_with
+from drake_vs.config.scenario import scenario_with
 from drake_vs.presentation.plots import feature_tracks
 from drake_vs.presentation.style import law_label
-from drake_vs.simulate import RunResult, run
+from drake_vs.simulation.simulate import RunResult, run
 
 # A representative amount per task (degrees or metres): large enough that the laws differ.
 SHOWCASE_AMOUNTS = {

@@ -1,12 +1,13 @@
 """``drake-vs laws``: every law, built-in and installed, with its inputs and the estimators
 it can run on; and every estimator (docs/own-law.md)."""
 
-from drake_vs import plugins, registry
-from drake_vs.config import ConfigError, scenario_with
+from drake_vs import registry
+from drake_vs.config.scenario import ConfigError, scenario_with
 from drake_vs.control.goal import goal_image_px
-from drake_vs.diagram import make_controller, make_estimator
 from drake_vs.estimation import ESTIMATORS
-from drake_vs.methods import METHODS, estimators_of, law_names
+from drake_vs.loop import plugins
+from drake_vs.loop.diagram import make_controller, make_estimator
+from drake_vs.loop.methods import METHODS, estimators_of, law_names
 
 
 def installed_estimates() -> dict[str, str | None]:

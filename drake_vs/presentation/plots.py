@@ -7,13 +7,13 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs import metrics
 from drake_vs.geometry import rotations_from_quaternions
-from drake_vs.methods import law_info_of
+from drake_vs.loop.methods import law_info_of
+from drake_vs.plant.projection import points_in_cameras
+from drake_vs.plant.world import X_WO
 from drake_vs.presentation.style import law_label, save_figure
-from drake_vs.projection import points_in_cameras
-from drake_vs.simulate import RunResult
-from drake_vs.world import X_WO
+from drake_vs.simulation import metrics
+from drake_vs.simulation.simulate import RunResult
 
 TWIST_LABELS = ["v_x (m/s)", "v_y (m/s)", "v_z (m/s)", "ω_x (rad/s)", "ω_y (rad/s)",
                 "ω_z (rad/s)"]
@@ -76,8 +76,8 @@ def camera_pose(result: RunResult, axes=None):
 
 def rotation_from_goal(result: RunResult) -> np.ndarray:
     """θu(R_DC(t)) (n×3, rad): the camera's rotation relative to the goal."""
-    from drake_vs.diagram import X_WO
     from drake_vs.geometry import theta_u
+    from drake_vs.loop.diagram import X_WO
 
     R_WD = (X_WO @ result.scenario.goal_pose()).rotation().matrix()
     return np.array([theta_u(R_WD.T @ R) for R in rotations_from_quaternions(result.q_WC)])

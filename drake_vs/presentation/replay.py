@@ -21,14 +21,14 @@ from pydrake.common.eigen_geometry import Quaternion
 from pydrake.geometry import Meshcat, MeshcatAnimation, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.camera import PinholeCamera
-from drake_vs.dense_output import step_of
-from drake_vs.diagram import X_WO
+from drake_vs.config.camera import PinholeCamera
 from drake_vs.files import write_text_atomically
+from drake_vs.loop.diagram import X_WO
 from drake_vs.presentation.replay_arm import arm_path, arm_shown, draw_arm
 from drake_vs.presentation.replay_view import camera_view_panel, measured_at
 from drake_vs.presentation.style import law_colour, law_name, law_rgb
-from drake_vs.simulate import RunResult
+from drake_vs.simulation.dense_output import step_of
+from drake_vs.simulation.simulate import RunResult
 
 TARGET_COLOUR = (0.95, 0.85, 0.1)
 FRAMES_PER_SECOND = 30

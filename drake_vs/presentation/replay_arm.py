@@ -17,7 +17,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import BodyIndex, RigidBody
 
 from drake_vs.arm.model import ArmModel
-from drake_vs.simulate import RunResult
+from drake_vs.simulation.simulate import RunResult
 
 ARM_GREY = (0.62, 0.62, 0.62)
 # The arm's drawing, m: link cylinders, joint spheres, and the pedestal under the base frame.

@@ -8,7 +8,7 @@ import json
 import numpy as np
 
 from drake_vs.presentation.style import law_name
-from drake_vs.simulate import RunResult
+from drake_vs.simulation.simulate import RunResult
 
 PANEL_WIDTH_PX = 130
 # Neither is a law's colour (drake_vs.presentation.style), which marks the 3-D scenes.

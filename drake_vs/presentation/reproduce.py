@@ -9,7 +9,7 @@ and ``REPORT.md``; runs come from ``results_dir/cache`` when they are there.
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import ConfigError
+from drake_vs.config.scenario import ConfigError
 from drake_vs.files import write_text_atomically
 from drake_vs.presentation.arm_report import arm_figure, arm_section
 from drake_vs.presentation.experiments import EXPERIMENTS

@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt
 
 from drake_vs import registry
 from drake_vs.files import write_bytes_atomically
-from drake_vs.methods import law_info_of
+from drake_vs.loop.methods import law_info_of
 
 
 @dc.dataclass(frozen=True)
@@ -55,7 +55,7 @@ FIGURE_RC = {"svg.hashsalt": "drake-vs"}
 
 
 def law_name(method: str) -> str:
-    """The law's name as reports print it: its declared title (drake_vs.methods.law_info_of),
+    """The law's name as reports print it: its declared title (drake_vs.loop.methods.law_info_of),
     else its method string."""
     info = law_info_of(method)
     return info.title if info is not None else method

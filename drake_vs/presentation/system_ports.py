@@ -3,9 +3,9 @@
 
 from pydrake.systems.framework import LeafSystem, PortDataType
 
-from drake_vs.config import scenario_with
-from drake_vs.diagram import make_diagram
-from drake_vs.methods import METHODS, estimators_of
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.diagram import make_diagram
+from drake_vs.loop.methods import METHODS, estimators_of
 
 
 def port_text(port) -> str:

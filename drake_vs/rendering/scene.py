@@ -29,7 +29,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.errors import ConfigError
 from drake_vs.rendering.dots import MIN_DOT_DIAMETER_PX
 from drake_vs.rendering.render_thread import in_render_thread

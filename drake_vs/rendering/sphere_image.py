@@ -5,7 +5,7 @@ import dataclasses as dc
 
 import numpy as np
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
 
 
 def dot_diameters_px(focal_px: float, radius_m: float, depths: np.ndarray) -> np.ndarray:

@@ -6,7 +6,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.sensors import ImageRgba8U
 
-from drake_vs.projection import FrameNoise
+from drake_vs.plant.projection import FrameNoise
 from drake_vs.rendering.dots import (
     LOSS_KINDS,
     MIN_DOT_DIAMETER_PX,

@@ -24,8 +24,9 @@ from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform
 
 from drake_vs.arm.config import ArmConfig
-from drake_vs.config import Scenario, scenario_with
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario, scenario_with
+from drake_vs.config.tasks import TASKS, check_task
 from drake_vs.errors import ConfigError
 from drake_vs.studies.executors import Executor, ProcessPool, run_specs
 from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses
@@ -40,7 +41,6 @@ from drake_vs.studies.sweeps import (
     check_seed,
 )
 from drake_vs.studies.tables import run_row
-from drake_vs.tasks import TASKS, check_task
 
 # The scene scales an arm study may use: from a millimetre-sized scene to a 150 m goal
 # distance.

@@ -15,10 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_vs.config import Scenario, layer_yaml
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario, layer_yaml
+from drake_vs.config.tasks import TASKS, check_task
 from drake_vs.errors import ConfigError
-from drake_vs.methods import METHODS
+from drake_vs.loop.methods import METHODS
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.executors import Executor, ProcessPool, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text
@@ -34,7 +35,6 @@ from drake_vs.studies.sweeps import (
     yaml_texts,
 )
 from drake_vs.studies.tables import run_row
-from drake_vs.tasks import TASKS, check_task
 
 # The laws of the paper's own panels (its Figs. 2–7).
 PAPER_METHODS = ["pbvs", "shortest-path", "deguchi"]

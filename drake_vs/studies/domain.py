@@ -9,9 +9,9 @@ distribution), with the finite image plane, and why the others fail. The runs go
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import Scenario
-from drake_vs.config_types import check_fields
-from drake_vs.methods import METHODS, estimators_of
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario
+from drake_vs.loop.methods import METHODS, estimators_of
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.executors import Executor, run_specs
 from drake_vs.studies.sampling import PoseSampling, StartPose, sample_poses

@@ -25,11 +25,11 @@ from typing import Protocol
 import numpy as np
 from tqdm import tqdm
 
-from drake_vs.diagram import check_buildable
 from drake_vs.errors import ConfigError
 from drake_vs.files import check_writable_folder
 from drake_vs.interrupts import sigint_ignored
-from drake_vs.simulate import run
+from drake_vs.loop.diagram import check_buildable
+from drake_vs.simulation.simulate import run
 from drake_vs.studies.cache_tag import check_not_in_a_cache
 from drake_vs.studies.specs import RunSpec
 from drake_vs.studies.store import RunStore, code_fingerprint, run_key
@@ -236,7 +236,7 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
     """Run every spec not in the store ``results_dir/cache`` on ``executor``; their records.
 
     Every loop the missing runs need (a set-up, law and estimator) is checked, its fields
-    and what building it needs (drake_vs.diagram.check_buildable), before any of them runs.
+    and what building it needs (drake_vs.loop.diagram.check_buildable), before any of them runs.
 
     Args:
         specs: the runs (a run given twice is run once).

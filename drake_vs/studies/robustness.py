@@ -6,10 +6,10 @@ d̂* of the goal distance (which the paper's hybrid law and the 2.5-D law of Mal
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import Scenario, load_scenario
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario, load_scenario
 from drake_vs.errors import ConfigError
-from drake_vs.methods import METHODS
+from drake_vs.loop.methods import METHODS
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.executors import Executor, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text

@@ -22,10 +22,10 @@ import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.config import Scenario
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario
 from drake_vs.errors import ConfigError
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 from drake_vs.studies.sweeps import check_count, check_seed
 
 

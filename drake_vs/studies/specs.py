@@ -18,8 +18,8 @@ from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.math import RigidTransform
 
-from drake_vs import plugins
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
+from drake_vs.loop import plugins
 
 # The Scenario fields a RunSpec may change; X_DC_initial travels as a 4×4 matrix.
 PER_RUN_FIELDS = ("method", "estimator", "task", "amount", "X_DC_initial")

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-# How a run can end (drake_vs.metrics), in the order the tables and figures show them.
+# How a run can end (drake_vs.simulation.metrics), in the order the tables and figures show them.
 OUTCOMES = ("converged", "horizon", "features_left_image", "point_behind_camera", "singular",
             "diverged", "estimator_failed", "features_lost")
 

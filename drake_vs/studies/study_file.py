@@ -3,8 +3,8 @@
 import dataclasses as dc
 from pathlib import Path
 
-from drake_vs.config import layer_yaml
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import layer_yaml
 from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy

@@ -7,11 +7,11 @@ import math
 from collections.abc import Iterable
 from typing import Protocol
 
-from drake_vs.config import Scenario, scenario_with
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
+from drake_vs.config.scenario import Scenario, scenario_with
+from drake_vs.config.tasks import TASKS, check_task
 from drake_vs.errors import ConfigError
-from drake_vs.methods import check_methods
-from drake_vs.tasks import TASKS, check_task
+from drake_vs.loop.methods import check_methods
 
 # The most runs a study makes unless its max_runs is raised: each run is a RunSpec in memory
 # (and a row of the table) before anything runs, and takes about 30 ms of a core.

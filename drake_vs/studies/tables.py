@@ -31,7 +31,7 @@ ARM_COLUMNS = [
     "min_manipulability", "joint_path_length_rad", "max_joint_speed_fraction",
     "max_tracking_error_linear_mps", "max_tracking_error_angular_radps",
 ]
-# How close a run ended to the goal and how well its camera measured (drake_vs.run_result).
+# How close a run ended to the goal and how well its camera measured (drake_vs.simulation.result).
 ACCURACY_COLUMNS = ["final_position_error_m", "final_rotation_error_deg",
                     "measurement_error_median_px", "measurement_error_p95_px"]
 # The labels of a drawn starting pose (drake_vs.studies.sampling.StartPose.labels).

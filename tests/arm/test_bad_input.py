@@ -10,8 +10,8 @@ import pytest
 import drake_vs
 import drake_vs.cli
 from drake_vs import ConfigError
-from drake_vs.config import scenario_with
-from drake_vs.diagram import check_buildable
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.diagram import check_buildable
 
 METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
 GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]  # ArmConfig's default goal

@@ -1,4 +1,4 @@
-"""The command stages behind a law (drake_vs.command_shaping): their YAML configurations, the
+"""The command stages behind a law (drake_vs.loop.command_stages): their YAML configurations, the
 stages that ``add_command_stages`` wires, and a closed loop of the systems wired by hand
 (the camera, the exact pose, PBVS at gain 1, the adaptive gain, the saturation)."""
 
@@ -16,11 +16,11 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput
 from support.law_inputs import X_OD
 
-from drake_vs.command_shaping import AdaptiveGainConfig, VelocityLimits, add_command_stages
 from drake_vs.control import AdaptiveGain, PbvsController, TwistSaturation
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import TruePoseEstimator
-from drake_vs.kinematics import CameraKinematics
+from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits, add_command_stages
+from drake_vs.plant.kinematics import CameraKinematics
 from drake_vs.presentation.config_reference import field_comments
 
 

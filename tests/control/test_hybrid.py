@@ -6,7 +6,7 @@ from pydrake.math import RigidTransform
 from support.poses import random_camera_pose
 
 from drake_vs import run_task
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.control import HybridController, hybrid_velocity, shortest_path_velocity
 from drake_vs.control.homography_based import plane_distance_from_goal
 from drake_vs.estimation import HomographyDecomposition

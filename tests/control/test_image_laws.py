@@ -11,7 +11,7 @@ from pydrake.math import RigidTransform
 from support.image_motion import image_rate, measured_interaction_matrix, moved_points
 from support.poses import random_camera_pose
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control import (
     DeguchiController,
     IbvsController,
@@ -23,7 +23,7 @@ from drake_vs.control import (
 )
 from drake_vs.estimation import HomographyDecomposition, HomographyEstimate
 from drake_vs.geometry import DegenerateGeometryError, pseudo_inverse
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 
 CAMERA, TARGET = PinholeCamera(), Target()
 X_OD = RigidTransform([0.0, 0.0, -1.5])

@@ -22,7 +22,7 @@ from support.law_inputs import (
 )
 from support.poses import random_camera_pose
 
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 from drake_vs.control import (
     deguchi_velocity,
     hybrid_error,
@@ -40,8 +40,8 @@ from drake_vs.control.two_and_half_d import reference_point_from_homography
 from drake_vs.estimation import HomographyDecomposition, TruePoseEstimator
 from drake_vs.estimation.homography_estimator import HomographyEstimator
 from drake_vs.geometry import DegenerateGeometryError
-from drake_vs.kinematics import CameraKinematics
-from drake_vs.projection import CameraProjection, points_in_camera, project
+from drake_vs.plant.kinematics import CameraKinematics
+from drake_vs.plant.projection import CameraProjection, points_in_camera, project
 
 SIZES = {"pbvs": 6, "shortest-path": 6, "hybrid": 6, "deguchi": 15, "ibvs": 12, "2.5d": 6,
          "partitioned": 14}

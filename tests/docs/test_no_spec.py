@@ -9,6 +9,7 @@ from pathlib import Path
 from support.report_rows import row
 
 from drake_vs.cli import parser
+from drake_vs.config.tasks import TASKS
 from drake_vs.presentation.findings import findings
 from drake_vs.presentation.report import report_markdown
 from drake_vs.presentation.study_reports import domain_report, robustness_report
@@ -16,7 +17,6 @@ from drake_vs.studies.benchmark import Study
 from drake_vs.studies.domain import DomainStudy
 from drake_vs.studies.robustness import RobustnessStudy
 from drake_vs.studies.sweeps import TaskSweep
-from drake_vs.tasks import TASKS
 
 ROOT = Path(__file__).resolve().parents[2]
 # "SPEC" as a word (SPEC §2, SPEC.md), not inside a name such as SPECS or ASPECT.

@@ -8,11 +8,11 @@ import sys
 from pathlib import Path
 
 from drake_vs.arm.config import ArmConfig
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.camera_realism import Calibration, Sensor
-from drake_vs.command_shaping import AdaptiveGainConfig, VelocityLimits
-from drake_vs.config import Scenario
-from drake_vs.cost import Limits
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.cost import Limits
+from drake_vs.config.scenario import Scenario
+from drake_vs.config.sensor import Calibration, Sensor
+from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits
 from drake_vs.presentation.config_reference import reference_markdown
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.benchmark import Study

@@ -9,12 +9,12 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 from support.poses import random_camera_pose
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.estimation import HomographyEstimator, decompose_homography, euclidean_homography
 from drake_vs.estimation.homography import dlt_homography
 from drake_vs.estimation.homography_decomposition import in_front, select_decomposition
 from drake_vs.geometry import DegenerateGeometryError
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 
 CAMERA = PinholeCamera()
 CORNERS = Target().p_OP[:4]

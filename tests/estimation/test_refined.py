@@ -7,11 +7,11 @@ import pytest
 from support.poses import random_pose_with_points_in_front
 
 from drake_vs import run_task
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.estimation import RefinedPoseEstimator, refined_pose
 from drake_vs.estimation.fiore import FioreModel, image_rays
 from drake_vs.geometry import DegenerateGeometryError
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 
 CAMERA = PinholeCamera()
 STANDARD = Target().p_OP

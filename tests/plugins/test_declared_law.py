@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from support.own_law import drake_vs
 
-from drake_vs import plugins
-from drake_vs.config import scenario_with
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop import plugins
 from drake_vs.presentation import plots
 from drake_vs.presentation.style import law_colour, law_marker, law_name
-from drake_vs.simulate import run
+from drake_vs.simulation.simulate import run
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.sampling import PoseSampling

@@ -11,11 +11,11 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from support.own_law import ESTIMATOR, ESTIMATOR_PATH, LAW, LAW_PATH, drake_vs
 
-from drake_vs import plugins
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control import PbvsController, pbvs_error
 from drake_vs.estimation import FiorePoseEstimator
-from drake_vs.projection import points_in_camera, project
+from drake_vs.loop import plugins
+from drake_vs.plant.projection import points_in_camera, project
 
 X_OD = RigidTransform([0.0, 0.0, -1.5])
 X_CO = RigidTransform(RotationMatrix.MakeZRotation(0.5) @ RotationMatrix.MakeXRotation(0.2),

@@ -10,9 +10,9 @@ import warnings
 
 import pytest
 
-from drake_vs import plugins
-from drake_vs.config import scenario_with
-from drake_vs.simulate import run
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop import plugins
+from drake_vs.simulation.simulate import run
 
 SHADOWING_ESTIMATOR = textwrap.dedent('''
     from drake_vs.estimation import TruePoseEstimator
@@ -53,7 +53,7 @@ def installed_distribution(tmp_path, monkeypatch):
 
 
 def test_an_installed_plugin_cannot_take_a_built_in_name(installed_distribution):
-    from drake_vs.methods import law_names
+    from drake_vs.loop.methods import law_names
 
     with pytest.warns(plugins.PluginWarning) as warned:
         estimators = plugins.installed(plugins.ESTIMATOR_GROUP)
@@ -161,7 +161,8 @@ def test_a_law_edited_after_its_import_is_refused_not_run_as_old_code(tmp_path, 
     assert len(list((tmp_path / "study" / "cache").glob("*.json"))) == 1
     plugins.load.cache_clear()
     # A new process runs the edited code, under its own key.
-    probe = ("from drake_vs.simulate import run; from drake_vs.config import scenario_with; "
+    probe = ("from drake_vs.simulation.simulate import run; "
+             "from drake_vs.config.scenario import scenario_with; "
              "print(run(scenario=scenario_with(method='edited_law:law', "
              "task='optical-axis-rotation', amount=90.0)).metrics.time_to_convergence_s)")
     edited = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, check=True,
@@ -183,7 +184,8 @@ def test_a_dask_worker_that_imported_a_law_before_its_edit_refuses_to_run_it(tmp
                                                                             monkeypatch):
     # A cluster of one's own outlives the edit: its worker still holds the old import, while
     # this process (a restarted kernel, say) imports the edited file.
-    from drake_vs import ConfigError, plugin_sources
+    from drake_vs import ConfigError
+    from drake_vs.loop import plugin_sources
     from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
     from drake_vs.studies.executors import run_specs
     from drake_vs.studies.specs import RunSpec, setup_text

@@ -11,8 +11,8 @@ from support.bad_laws import FAILS_BELOW_RAD
 from support.own_law import ESTIMATOR, LAW, drake_vs, run_json
 
 from drake_vs import ConfigError
-from drake_vs.config import scenario_with
-from drake_vs.diagram import check_buildable
+from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.diagram import check_buildable
 from drake_vs.studies.benchmark import load_study
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy, run_domain_study

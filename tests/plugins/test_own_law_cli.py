@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from support.own_law import ESTIMATOR, ESTIMATOR_PATH, LAW, LAW_PATH, run_json
 
-from drake_vs.config import scenario_with
-from drake_vs.simulate import run
+from drake_vs.config.scenario import scenario_with
+from drake_vs.simulation.simulate import run
 
 ARM_SCENE = Path(__file__).resolve().parents[2] / "experiments" / "arm_scene.yaml"
 ROTATION = ("--task", "optical-axis-rotation", "--amount", "90")

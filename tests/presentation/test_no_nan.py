@@ -4,6 +4,7 @@ import re
 
 from support.report_rows import row
 
+from drake_vs.config.tasks import TASKS
 from drake_vs.presentation.findings import findings
 from drake_vs.presentation.report import report_markdown
 from drake_vs.presentation.study_reports import domain_report, robustness_report
@@ -11,7 +12,6 @@ from drake_vs.studies.benchmark import Study
 from drake_vs.studies.domain import DomainStudy
 from drake_vs.studies.robustness import RobustnessStudy
 from drake_vs.studies.sweeps import TaskSweep
-from drake_vs.tasks import TASKS
 
 PAPER = ["pbvs", "shortest-path", "deguchi"]
 # nan and inf in any case, and Python's None.

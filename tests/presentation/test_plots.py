@@ -68,8 +68,8 @@ def test_condition_number_of_ibvs_against_a_second_formulation(result):
     assert plots.condition_number(pbvs).axes[0].texts[0].get_text() == (
         "PBVS: no interaction matrix")
     # A law from outside the package is not drawn with some built-in law's matrix.
-    from drake_vs.config import scenario_with
-    from drake_vs.simulate import run
+    from drake_vs.config.scenario import scenario_with
+    from drake_vs.simulation.simulate import run
 
     outside = run(scenario=scenario_with(method="drake_vs_example.laws:DoubleGainPbvs",
                                          task="general-motion", amount=10.0))

@@ -3,8 +3,8 @@
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from drake_vs.methods import METHODS
-from drake_vs.presentation.render import (
+from drake_vs.loop.methods import METHODS
+from drake_vs.presentation.diagram_svg import (
     ARM_DIAGRAMS,
     OVERVIEW_STEM,
     RENDERED_DIAGRAMS,

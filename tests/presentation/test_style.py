@@ -9,7 +9,7 @@ import matplotlib.colors
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.methods import METHODS
+from drake_vs.loop.methods import METHODS
 from drake_vs.presentation import figures, style
 from drake_vs.presentation.style import LAWS, law_colour, law_marker, law_name, law_rgb
 

@@ -9,8 +9,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs import cli
 from drake_vs.api import run_task
-from drake_vs.camera_realism import DEFAULT_RENDERED_FRAME_PERIOD_S
-from drake_vs.config import ConfigError
+from drake_vs.config.scenario import ConfigError
+from drake_vs.config.sensor import DEFAULT_RENDERED_FRAME_PERIOD_S
 from drake_vs.presentation.camera_views import camera_views
 from drake_vs.presentation.plots import write_plots
 from drake_vs.rendering import scene

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.config import Scenario
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.scenario import Scenario
+from drake_vs.config.tasks import initial_pose
 from drake_vs.rendering.dots import detect_blobs
 from drake_vs.rendering.scene import TargetView
 from drake_vs.rendering.sphere_image import sphere_image, sphere_image_centre
-from drake_vs.tasks import initial_pose
 
 CAMERA, TARGET = PinholeCamera(), Target()
 X_OD = Scenario().goal_pose()

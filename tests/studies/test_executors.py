@@ -9,9 +9,9 @@ import numpy as np
 import psutil
 import pytest
 
-from drake_vs.config import Scenario, scenario_with
+from drake_vs.config.scenario import Scenario, scenario_with
 from drake_vs.errors import ConfigError
-from drake_vs.simulate import run
+from drake_vs.simulation.simulate import run
 from drake_vs.studies.benchmark import Study, execute
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.domain import DomainStudy, run_domain_study

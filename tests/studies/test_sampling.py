@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from drake_vs import ConfigError
-from drake_vs.simulate import run
+from drake_vs.simulation.simulate import run
 from drake_vs.studies.domain import DomainStudy
 from drake_vs.studies.sampling import PoseSampling, aim_at, sample_pose
 from drake_vs.studies.tables import POSE_COLUMNS

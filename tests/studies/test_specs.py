@@ -6,7 +6,7 @@ from pydrake.common.schema import Transform
 from pydrake.common.yaml import yaml_dump_typed
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from drake_vs.config import Scenario, scenario_with
+from drake_vs.config.scenario import Scenario, scenario_with
 from drake_vs.studies.specs import RunSpec, parse_setup, setup_text
 
 

@@ -16,7 +16,7 @@ import pytest
 
 from drake_vs.arm.config import ArmConfig
 from drake_vs.arm.model import bundled_model_file
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
 from drake_vs.errors import ConfigError
 from drake_vs.studies import store as store_module
 from drake_vs.studies.executors import InProcess, run_specs

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from drake_vs.cli import main
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
 from drake_vs.errors import ConfigError
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.benchmark import Study, load_study

@@ -11,7 +11,7 @@ import psutil
 import pytest
 from distributed.core import Status
 
-from drake_vs.config import scenario_with
+from drake_vs.config.scenario import scenario_with
 from drake_vs.studies import executors
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
 from drake_vs.studies.executors import ProcessPool, run_specs

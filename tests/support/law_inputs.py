@@ -5,7 +5,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.control import (
     DeguchiController,
     HybridController,
@@ -16,7 +16,7 @@ from drake_vs.control import (
     TwoAndHalfDController,
 )
 from drake_vs.estimation import HomographyDecomposition, HomographyEstimate
-from drake_vs.projection import points_in_camera, project
+from drake_vs.plant.projection import points_in_camera, project
 
 CAMERA, TARGET = PinholeCamera(), Target()
 X_OD = RigidTransform([0.0, 0.0, -1.5])

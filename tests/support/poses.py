@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_vs.camera import Target
+from drake_vs.config.camera import Target
 
 
 def random_camera_pose(rng: np.random.Generator, *, max_tilt_deg: float = 35.0

@@ -15,21 +15,22 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
-from drake_vs import plugins, registry
+from drake_vs import registry
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
-from drake_vs.command_shaping import add_command_stages, check_adaptive_gain
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
+from drake_vs.config.tasks import initial_pose
 from drake_vs.control.goal import goal_image_px
 from drake_vs.errors import ConfigError
-from drake_vs.kinematics import CameraKinematics
-from drake_vs.measurement import add_measurement, add_projection
-from drake_vs.port_fit import check_inputs, connect, describe, loop_signals
-from drake_vs.projection import CameraProjection
+from drake_vs.loop import plugins
+from drake_vs.loop.command_stages import add_command_stages, check_adaptive_gain
+from drake_vs.loop.measurement import add_measurement, add_projection
+from drake_vs.loop.port_fit import check_inputs, connect, describe, loop_signals
+from drake_vs.plant.kinematics import CameraKinematics
+from drake_vs.plant.projection import CameraProjection
+from drake_vs.plant.world import X_WO
 from drake_vs.rendering.sphere_image import dot_diameters_px
 from drake_vs.rendering.tracker import DotTracker
-from drake_vs.tasks import initial_pose
-from drake_vs.world import X_WO
 
 
 @dc.dataclass(frozen=True)
@@ -112,7 +113,7 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
 
     Raises:
         ConfigError: for an estimator from outside the package that cannot be made
-            (drake_vs.plugins).
+            (drake_vs.loop.plugins).
     """
     name = scenario.resolved_estimator()
     if name == registry.NO_ESTIMATOR:

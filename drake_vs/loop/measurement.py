@@ -8,8 +8,8 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
 from pydrake.systems.primitives import DiscreteTimeDelay, ZeroOrderHold
 
-from drake_vs.config import Scenario
-from drake_vs.projection import CameraProjection
+from drake_vs.config.scenario import Scenario
+from drake_vs.plant.projection import CameraProjection
 from drake_vs.rendering.scene import add_target_scene
 from drake_vs.rendering.tracker import DotTracker
 

@@ -13,7 +13,7 @@ from drake_vs.geometry import (
     quaternion_rate,
     rotation_of_unit_quaternion,
 )
-from drake_vs.trial_stages import TrialStages
+from drake_vs.plant.trial_stages import TrialStages
 
 
 def pose_state(X_WC: RigidTransform) -> np.ndarray:
@@ -93,7 +93,7 @@ class CameraKinematics(LeafSystem):
       for logging (the quaternion is not normalised).
 
     Degenerate geometry met while evaluating V_C gives non-finite derivatives (the step is
-    rejected) and is kept in ``trial_stages`` (drake_vs.trial_stages).
+    rejected) and is kept in ``trial_stages`` (drake_vs.plant.trial_stages).
 
     Args:
         X_WC_initial: the default initial pose.

@@ -10,13 +10,13 @@ from numba import njit
 from pydrake.systems.framework import EventStatus
 
 from drake_vs.arm.setup import outside_limits
-from drake_vs.camera import PinholeCamera
-from drake_vs.config import Scenario
-from drake_vs.diagram import X_WO, ServoLoop
+from drake_vs.config.camera import PinholeCamera
+from drake_vs.config.scenario import Scenario
 from drake_vs.geometry import DegenerateGeometryError, rotation_of_unit_quaternion
 from drake_vs.interrupts import raise_if_stop_requested
-from drake_vs.projection import pixels_and_depths
-from drake_vs.trial_stages import law_error
+from drake_vs.loop.diagram import X_WO, ServoLoop
+from drake_vs.plant.projection import pixels_and_depths
+from drake_vs.plant.trial_stages import law_error
 
 
 def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
@@ -113,7 +113,7 @@ class Termination:
             loop.X_WD.translation() - self._p_WO
         )
         # The most integrator steps a run may take: the bound that the cost check puts on the
-        # steps a horizon forces (drake_vs.cost) also bounds those a stiff law takes.
+        # steps a horizon forces (drake_vs.config.cost) also bounds those a stiff law takes.
         self._max_steps = scenario.limits.max_steps
         self._steps = 0
         self.reason = "horizon"
@@ -201,7 +201,7 @@ class Termination:
 
     def end_by(self, error: Exception, root_context) -> None:
         """End the run with what stopped the simulator: degenerate geometry met at an accepted
-        state, or the integrator's failure to step past it (see drake_vs.trial_stages)."""
+        state, or the integrator's failure to step past it (see drake_vs.plant.trial_stages)."""
         t = root_context.get_time()
         fault = self._trial_stages.fault
         state = self._kinematics.GetMyContextFromRoot(

@@ -16,20 +16,21 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from drake_vs import metrics, plugins
 from drake_vs.arm.run_metrics import arm_run_metrics
-from drake_vs.config import ConfigError, Scenario
-from drake_vs.config_key import config_key
-from drake_vs.config_types import plain
-from drake_vs.dense_output import hermite, hermite_state
-from drake_vs.diagram import X_WO, ServoLoop, Start, make_diagram
+from drake_vs.config.fields import plain
+from drake_vs.config.keys import config_key
+from drake_vs.config.scenario import ConfigError, Scenario
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
 from drake_vs.interrupts import counting_ctrl_c
-from drake_vs.kinematics import pose_state
-from drake_vs.projection import points_in_cameras, project_many
+from drake_vs.loop import plugins
+from drake_vs.loop.diagram import X_WO, ServoLoop, Start, make_diagram
+from drake_vs.plant.kinematics import pose_state
+from drake_vs.plant.projection import points_in_cameras, project_many
 from drake_vs.rendering.scene import in_render_thread
-from drake_vs.run_result import RunResult
-from drake_vs.termination import Termination, ideal_image
+from drake_vs.simulation import metrics
+from drake_vs.simulation.dense_output import hermite, hermite_state
+from drake_vs.simulation.result import RunResult
+from drake_vs.simulation.termination import Termination, ideal_image
 
 
 def loop_key(scenario: Scenario) -> str:

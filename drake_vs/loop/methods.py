@@ -1,10 +1,11 @@
 """The control laws a run can use, by their command-line names (docs/laws/index.md), and
 the pose estimators that serve each: the built-in ones of ``drake_vs.registry``, then those
 of installed packages; a law from outside the package (``package.module:Name`` or an
-installed short name) is ``drake_vs.plugins``'s."""
+installed short name) is ``drake_vs.loop.plugins``'s."""
 
-from drake_vs import plugins, registry
+from drake_vs import registry
 from drake_vs.errors import ConfigError
+from drake_vs.loop import plugins
 
 
 def law_names() -> list[str]:

@@ -4,7 +4,7 @@
 import dataclasses as dc
 import math
 
-from drake_vs.camera import PinholeCamera
+from drake_vs.config.camera import PinholeCamera
 
 # A rendered camera's frame period when none is given, s (30 frames per second).
 DEFAULT_RENDERED_FRAME_PERIOD_S = 1.0 / 30.0

@@ -1,14 +1,14 @@
 """The state between logged integrator steps: a cubic Hermite through the step ends.
 
 Used to locate crossings (time to convergence, a joint reaching its limit) between steps,
-never rounded to a step (Gans et al. 2003's metrics; see ``drake_vs.metrics``).
+never rounded to a step (Gans et al. 2003's metrics; see ``drake_vs.simulation.metrics``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from drake_vs.kinematics import camera_state_rate
+from drake_vs.plant.kinematics import camera_state_rate
 
 
 def step_of(t: np.ndarray, time_s: float) -> int:

@@ -5,9 +5,9 @@ law or a projection that is undefined at such a state (a point behind the camera
 interaction matrix) must not end the run there: the kinematics systems return non-finite
 derivatives instead, Drake's error-controlled integrators reject a step whose error estimate
 is not finite and retry it smaller, and the run's termination is decided on accepted states
-only (``drake_vs.termination``). What was met is kept here, so that a run that cannot step
-past it (the trajectory reaches the degenerate set) ends with its reason, not as a failure
-of the integrator.
+only (``drake_vs.simulation.termination``). What was met is kept here, so that a run that
+cannot step past it (the trajectory reaches the degenerate set) ends with its reason, not as
+a failure of the integrator.
 
 An evaluation at the last accepted state itself (the first stage of every step from there,
 after a new camera frame, say) is no trial: every retry would meet it again, so it raises.

@@ -16,11 +16,11 @@ import math
 
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort, PortDataType
 
-from drake_vs.config_types import check_fields
+from drake_vs.config.fields import check_fields
 from drake_vs.control.adaptive_gain import AdaptiveGain
 from drake_vs.control.saturation import TwistSaturation
 from drake_vs.errors import ConfigError
-from drake_vs.port_fit import describe
+from drake_vs.loop.port_fit import describe
 
 
 def _check_positive(value: float, name: str) -> None:

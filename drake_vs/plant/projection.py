@@ -10,7 +10,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_vs.camera import PinholeCamera, Target
+from drake_vs.config.camera import PinholeCamera, Target
 from drake_vs.geometry import transform_points
 
 # Frames of noise drawn at a time; block b comes from the generator seeded by (seed, b), so a

@@ -14,21 +14,21 @@ from pydrake.common.yaml import yaml_dump
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
-from drake_vs import plugins
 from drake_vs.arm.config import ArmConfig
-from drake_vs.camera import PinholeCamera, Target
-from drake_vs.camera_realism import Calibration, Sensor
-from drake_vs.command_shaping import AdaptiveGainConfig, VelocityLimits
-from drake_vs.config_types import check_fields, fixed_pose, plain
+from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.cost import Limits, check_cost, estimate_cost
+from drake_vs.config.fields import check_fields, fixed_pose, plain
+from drake_vs.config.sensor import Calibration, Sensor
+from drake_vs.config.simulator import check_simulator_config, default_simulator_config
+from drake_vs.config.tasks import TASKS, check_task
+from drake_vs.config.yaml_layers import layer_yaml, renamed_field_error
 from drake_vs.control.ibvs import DEPTH_MODES
-from drake_vs.cost import Limits, check_cost, estimate_cost
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import check_target_for
-from drake_vs.methods import METHODS, check_methods, estimators_of
+from drake_vs.loop import plugins
+from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits
+from drake_vs.loop.methods import METHODS, check_methods, estimators_of
 from drake_vs.rendering.scene import check_rendered_goal
-from drake_vs.simulator_settings import check_simulator_config, default_simulator_config
-from drake_vs.tasks import TASKS, check_task
-from drake_vs.yaml_layers import layer_yaml, renamed_field_error
 
 
 def default_X_OD() -> Transform:
@@ -98,7 +98,7 @@ class Scenario:
     # on the flange of this arm: V_C is mapped to joint velocities.
     arm: ArmConfig | None = None
     # The most this run may cost (integrator steps, memory); a scenario that could cost more
-    # is refused before it runs (drake_vs.cost).
+    # is refused before it runs (drake_vs.config.cost).
     limits: Limits = dc.field(default_factory=Limits)
     # Speed limits on the law's twist, which scale the whole twist to keep its direction
     # (docs/command-shaping.md); null: none.
@@ -143,7 +143,7 @@ class Scenario:
     def validate(self) -> None:
         """Raise ConfigError naming the first invalid field. What needs a built system (the
         law's demands on the target and goal, the arm's model and reach) is checked where the
-        loop is built (``drake_vs.diagram``)."""
+        loop is built (``drake_vs.loop.diagram``)."""
         check_fields(self)
         check_methods([self.method])
         try:
@@ -216,7 +216,7 @@ class Scenario:
         self._check_cost()
 
     def _check_cost(self) -> None:
-        """Refuse a run that could cost more than ``limits`` (drake_vs.cost)."""
+        """Refuse a run that could cost more than ``limits`` (drake_vs.config.cost)."""
         self.limits.validate()
         sensor = self.sensor
         joints = 0 if self.arm is None else len(self.arm.goal_joint_positions_deg)

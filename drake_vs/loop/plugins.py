@@ -26,9 +26,10 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
     from pydrake.systems.framework import LeafSystem
 
-from drake_vs import plugin_sources, registry
+from drake_vs import registry
 from drake_vs.errors import ConfigError
 from drake_vs.interrupts import call_plug_in
+from drake_vs.loop import plugin_sources
 
 LAW_GROUP = "drake_vs.laws"
 ESTIMATOR_GROUP = "drake_vs.estimators"
@@ -48,7 +49,7 @@ class PluginWarning(UserWarning):
 
 
 # The names the package's own estimators take: an installed one never replaces them (the
-# built-in laws' names are kept from installed ones by drake_vs.methods.law_names).
+# built-in laws' names are kept from installed ones by drake_vs.loop.methods.law_names).
 BUILT_IN_ESTIMATOR_NAMES = ("auto", *registry.estimator_names())
 
 
@@ -84,7 +85,7 @@ def _what(group: str) -> str:
 @cache
 def load(name: str, group: str) -> object:
     """The object that ``name`` (a path, or an installed short name) names; its module's
-    source file is remembered as this process imported it (drake_vs.plugin_sources).
+    source file is remembered as this process imported it (drake_vs.loop.plugin_sources).
 
     Raises:
         ConfigError: one line naming the law or estimator and the problem.

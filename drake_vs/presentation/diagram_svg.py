@@ -19,12 +19,12 @@ from pathlib import Path
 from pydrake.systems.framework import Diagram
 
 from drake_vs.arm.config import ArmConfig
-from drake_vs.camera_realism import Sensor
-from drake_vs.config import Scenario
-from drake_vs.diagram import make_diagram
+from drake_vs.config.scenario import Scenario
+from drake_vs.config.sensor import Sensor
 from drake_vs.errors import RenderError
 from drake_vs.files import write_text_atomically
-from drake_vs.methods import METHODS, estimators_of
+from drake_vs.loop.diagram import make_diagram
+from drake_vs.loop.methods import METHODS, estimators_of
 
 SIGNATURE_PREFIX = "<!-- drake_vs diagram structure sha256: "
 
@@ -176,10 +176,10 @@ def render_overview_svg() -> str:
 
     import matplotlib
 
-    from drake_vs.config import scenario_with
+    from drake_vs.config.scenario import scenario_with
     from drake_vs.presentation import plots
     from drake_vs.presentation.style import FIGURE_RC
-    from drake_vs.simulate import run
+    from drake_vs.simulation.simulate import run
 
     figure = plots.overview(run(scenario=scenario_with(**OVERVIEW)))
     buffer = io.StringIO()

@@ -8,11 +8,11 @@ import math
 
 import numpy as np
 
-from drake_vs import metrics
 from drake_vs.arm.metrics import ArmMetrics
 from drake_vs.arm.model import ArmModel
-from drake_vs.config import Scenario
+from drake_vs.config.scenario import Scenario
 from drake_vs.geometry import rotations_from_quaternions
+from drake_vs.simulation import metrics
 
 
 @dc.dataclass
