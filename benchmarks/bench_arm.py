@@ -43,9 +43,9 @@ def micro_benchmark(calls: int = 2000) -> None:
     """µs per call of what the arm adds to a derivative evaluation."""
     import numpy as np
 
-    from drake_vs.arm.config import ArmConfig
     from drake_vs.arm.kinematics import ArmKinematics
     from drake_vs.arm.setup import place_arm
+    from drake_vs.config.arm import ArmConfig
 
     X_WD = scaled_scene(Scenario(), 0.3).goal_pose()
     setup = place_arm(ArmConfig(), X_WD=X_WD)

@@ -23,6 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from support import reference_laws
 
 from drake_vs import run_task
+from drake_vs.loop.methods import resolved_estimator
 
 # (law, task, amount, the plain loop's law, the target ratio)
 CASES = [
@@ -61,7 +62,7 @@ def paired(law: str, task: str, amount: float, plain_law: str, pairs: int) -> di
             "plain_ms": 1e3 * statistics.median(plain),
             "ratio": statistics.median(ratios),
             "evaluations": result.derivative_evaluations, "plain_evaluations": reference["nfev"],
-            "estimator": result.scenario.resolved_estimator(),
+            "estimator": resolved_estimator(result.scenario),
             "termination": result.metrics.termination}
 
 

@@ -14,6 +14,7 @@ import cProfile
 import pstats
 
 from drake_vs import run_task
+from drake_vs.loop.methods import resolved_estimator
 
 
 def main() -> None:
@@ -28,7 +29,7 @@ def main() -> None:
     args = parser.parse_args()
     overrides = {} if args.estimator is None else {"estimator": args.estimator}
     result = run_task(args.method, args.task, args.amount, **overrides)
-    print(f"{args.method} / {result.scenario.resolved_estimator()} on {args.task} "
+    print(f"{args.method} / {resolved_estimator(result.scenario)} on {args.task} "
           f"{args.amount:g}: {result.derivative_evaluations} derivative evaluations, "
           f"{result.integrator_steps} steps a run; {args.runs} runs profiled "
           f"({result.metrics.termination})")

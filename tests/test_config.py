@@ -4,6 +4,7 @@ import pytest
 
 from drake_vs import ConfigError, Scenario, load_scenario, run_task
 from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 
 YAML = """
@@ -92,7 +93,7 @@ def test_invalid_scenarios_are_rejected(overrides, message):
     is built; run_task refuses it with the same message before simulating."""
     with pytest.raises(ConfigError, match=message) as checked:
         scenario = scenario_with(**overrides)
-        scenario.validate()
+        check_scenario(scenario)
         check_buildable(scenario)
     with pytest.raises(ConfigError) as ran:
         run_task(**({"method": "pbvs", "task": "general-motion", "amount": 10.0} | overrides))

@@ -13,6 +13,7 @@ import pytest
 from drake_vs.config.scenario import ConfigError, scenario_with
 from drake_vs.loop import plugins
 from drake_vs.loop.diagram import check_buildable
+from drake_vs.loop.methods import resolved_estimator
 from drake_vs.simulation.simulate import run
 from drake_vs.studies.specs import RunSpec, setup_text
 from drake_vs.studies.store import code_fingerprint, run_key
@@ -83,7 +84,7 @@ def test_a_factory_gets_the_arguments_it_names(laws_module):
     # PBVS's closed loop is linear: gain 3 × 0.5 = 1.5 converges in 1 / 1.5 of the time.
     assert scaled.metrics.time_to_convergence_s == pytest.approx(
         base.metrics.time_to_convergence_s / 1.5, rel=1e-3)
-    assert scaled.scenario.resolved_estimator() == "fiore"  # it reads X_CO
+    assert resolved_estimator(scaled.scenario) == "fiore"  # it reads X_CO
 
 
 def test_a_factory_of_keywords_gets_them_all(laws_module):

@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 from pydrake.math import RigidTransform
 
-from drake_vs.arm.config import ArmConfig
 from drake_vs.arm.ik import solve_ik
 from drake_vs.arm.model import ArmModel, ArmModelError, bundled_model_file
+from drake_vs.config.arm import ArmConfig
 
 
 class ArmSetupError(ValueError):

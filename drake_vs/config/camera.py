@@ -7,6 +7,8 @@ import dataclasses as dc
 
 import numpy as np
 
+from drake_vs.errors import ConfigError
+
 IMAGE_PLANES = ("task", "finite", "infinite")
 
 
@@ -39,16 +41,16 @@ class PinholeCamera:
     image_plane: str = "task"
 
     def validate(self) -> None:
-        """Raise ValueError naming the first invalid field."""
+        """Raise ConfigError naming the first invalid field."""
         values = [self.focal_px, *self.principal_point_px, *self.image_size_px]
         if len(self.principal_point_px) != 2 or len(self.image_size_px) != 2:
-            raise ValueError("camera: principal_point_px and image_size_px need 2 values each")
+            raise ConfigError("camera: principal_point_px and image_size_px need 2 values each")
         if not np.all(np.isfinite(values)):
-            raise ValueError("camera: every intrinsic must be finite")
+            raise ConfigError("camera: every intrinsic must be finite")
         if self.focal_px <= 0 or min(self.image_size_px) <= 0:
-            raise ValueError("camera: focal_px and image_size_px must be positive")
+            raise ConfigError("camera: focal_px and image_size_px must be positive")
         if self.image_plane not in IMAGE_PLANES:
-            raise ValueError(f"camera: unknown image_plane {self.image_plane!r}; choose one of: "
+            raise ConfigError(f"camera: unknown image_plane {self.image_plane!r}; choose one of: "
                              + ", ".join(IMAGE_PLANES))
 
     def pinhole_parameters(self) -> tuple[float, float, float]:
@@ -92,12 +94,12 @@ class Target:
     plane_point_indices: list[int] = dc.field(default_factory=lambda: [0, 1, 2, 3])
 
     def validate(self) -> None:
-        """Raise ValueError unless there is at least one finite 3-D point."""
+        """Raise ConfigError unless there is at least one finite 3-D point."""
         points = np.asarray(self.points_O, dtype=float)
         if points.ndim != 2 or points.shape[1] != 3 or len(points) == 0:
-            raise ValueError("target: points_O must be a non-empty list of [x, y, z] points")
+            raise ConfigError("target: points_O must be a non-empty list of [x, y, z] points")
         if not np.all(np.isfinite(points)):
-            raise ValueError("target: every point coordinate must be finite")
+            raise ConfigError("target: every point coordinate must be finite")
 
 
     @property
@@ -109,18 +111,18 @@ class Target:
         """The indices of the coplanar points, checked: at least 4 distinct, coplanar.
 
         Raises:
-            ValueError: naming what is wrong.
+            ConfigError: naming what is wrong.
         """
         indices = np.asarray(self.plane_point_indices, dtype=int)
         count = len(self.points_O)
         if len(indices) < 4 or len(set(indices.tolist())) != len(indices):
-            raise ValueError("target: plane_point_indices must name at least 4 distinct points")
+            raise ConfigError("target: plane_point_indices must name at least 4 distinct points")
         if np.any((indices < 0) | (indices >= count)):
-            raise ValueError(f"target: plane_point_indices must be in 0..{count - 1}")
+            raise ConfigError(f"target: plane_point_indices must be in 0..{count - 1}")
         points = self.p_OP[indices]
         singular_values = np.linalg.svd(points - points.mean(axis=0), compute_uv=False)
         if singular_values[2] > 1e-9 * singular_values[0]:
-            raise ValueError("target: the points of plane_point_indices are not coplanar")
+            raise ConfigError("target: the points of plane_point_indices are not coplanar")
         if singular_values[1] <= 1e-9 * singular_values[0]:
-            raise ValueError("target: the points of plane_point_indices are collinear")
+            raise ConfigError("target: the points of plane_point_indices are collinear")
         return indices

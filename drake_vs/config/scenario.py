@@ -14,22 +14,19 @@ from pydrake.common.yaml import yaml_dump
 from pydrake.math import RigidTransform
 from pydrake.systems.analysis import SimulatorConfig
 
-from drake_vs.arm.config import ArmConfig
+from drake_vs.config.arm import ArmConfig
 from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.command_shaping import AdaptiveGainConfig, VelocityLimits
 from drake_vs.config.cost import Limits, check_cost, estimate_cost
 from drake_vs.config.fields import check_fields, fixed_pose, plain
 from drake_vs.config.sensor import Calibration, Sensor
 from drake_vs.config.simulator import check_simulator_config, default_simulator_config
 from drake_vs.config.tasks import TASKS, check_task
 from drake_vs.config.yaml_layers import layer_yaml, renamed_field_error
-from drake_vs.control.ibvs import DEPTH_MODES
 from drake_vs.errors import ConfigError
-from drake_vs.estimation import check_target_for
-from drake_vs.loop import plugins
-from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits
-from drake_vs.loop.methods import METHODS, check_methods, estimators_of
-from drake_vs.rendering.scene import check_rendered_goal
 
+# The depths at which IBVS's interaction matrix is taken (drake_vs.control.ibvs).
+IBVS_DEPTH_MODES = ("current", "desired", "mean")
 
 def default_X_OD() -> Transform:
     """The standard goal (docs/setup.md): fronto-parallel, 1.5 m from the target, its optical
@@ -56,7 +53,7 @@ class Scenario:
     # Pose estimator: "auto" (Fiore's for the position-based laws and Deguchi's, as the
     # paper; the homography for the hybrid and 2.5-D laws; none for IBVS and partitioned),
     # or "true", "fiore", "refined" (Fiore's pose refined on the reprojection error),
-    # "homography", "none" (see METHODS).
+    # "homography", "none" (docs/laws/index.md).
     estimator: str = "auto"
     # The hybrid and 2.5-D laws' estimate d̂* of the plane's distance from the goal, m;
     # None: exact.
@@ -126,14 +123,6 @@ class Scenario:
         (every law's twist is linear in its gain), else ``gain``."""
         return 1.0 if self.adaptive_gain is not None else self.gain
 
-    def resolved_estimator(self) -> str:
-        """The estimator actually used: "auto" resolved for the method (for a law from
-        outside the package, the first built-in estimator that gives what it reads)."""
-        if self.estimator != "auto":
-            return self.estimator
-        estimators = estimators_of(self.method, self.law_arguments())
-        return estimators[0] if estimators else "none"
-
     def infinite_image_plane(self) -> bool:
         """Whether leaving the finite image is allowed to continue the run."""
         if self.camera.image_plane == "task":
@@ -141,36 +130,42 @@ class Scenario:
         return self.camera.image_plane == "infinite"
 
     def validate(self) -> None:
-        """Raise ConfigError naming the first invalid field. What needs a built system (the
-        law's demands on the target and goal, the arm's model and reach) is checked where the
-        loop is built (``drake_vs.loop.diagram``)."""
+        """Raise ConfigError naming the first invalid field: each part checks its own fields.
+
+        What needs the laws, estimators and renderer (the method's name, the estimator that
+        serves it, the rendered goal) is checked by ``drake_vs.loop.checks.check_scenario``;
+        what needs a built system (the law's demands on the target and goal, the arm's
+        model and reach) where the loop is built (``drake_vs.loop.diagram``)."""
         check_fields(self)
-        check_methods([self.method])
-        try:
-            check_task(self.task, float(self.amount))
-            self.camera.validate()
-            self.target.validate()
-            self.sensor.validate()
-            self.calibration.validate()
-        except ValueError as error:
-            raise ConfigError(str(error)) from None
-        if self.method not in METHODS:  # made once (and cached) to check its ports
-            plugins.law_reads(self.method, self.law_arguments())
-        external_estimator = plugins.is_external(self.estimator, plugins.ESTIMATOR_GROUP)
-        if external_estimator:  # what it gives is checked where the loop is built
-            plugins.load(self.estimator, plugins.ESTIMATOR_GROUP)
-        elif self.method in METHODS:
-            allowed = estimators_of(self.method, {}) or ("none",)
-            if self.estimator != "auto" and self.estimator not in allowed:
-                raise ConfigError(f"estimator {self.estimator!r} does not serve {self.method};"
-                                  f" choose one of: auto, {', '.join(allowed)}")
-        if self.ibvs_depth not in DEPTH_MODES:
-            raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
-                              + ", ".join(DEPTH_MODES))
-        if not (math.isfinite(self.goal_distance_scale) and self.goal_distance_scale > 0):
-            raise ConfigError(f"goal_distance_scale must be > 0, got {self.goal_distance_scale}")
+        check_task(self.task, float(self.amount))
+        self.camera.validate()
+        self.target.validate()
+        self.sensor.validate()
+        self.calibration.validate()
+        self._check_own_numbers()
+        check_simulator_config(self.simulator_config)
         if self.X_DC_initial is not None:
             fixed_pose(self.X_DC_initial, "X_DC_initial")
+        if not fixed_pose(self.X_OD, "X_OD").inverse().translation()[2] > 0.0:
+            raise ConfigError("X_OD: the target origin must be in front of the goal camera")
+        if self.arm is not None:  # its fields (the model and its reach: where it is built)
+            self.arm.validate()
+        if self.saturation is not None:
+            self.saturation.validate()
+        if self.adaptive_gain is not None:
+            self.adaptive_gain.validate()
+            if self.adaptive_gain.gain_at_zero > MAX_GAIN:
+                raise ConfigError(f"adaptive_gain.gain_at_zero must be at most {MAX_GAIN:g} "
+                                  f"1/s, got {self.adaptive_gain.gain_at_zero:g}")
+        self._check_cost()
+
+    def _check_own_numbers(self) -> None:
+        """Raise ConfigError for a field of the Scenario itself out of its range."""
+        if self.ibvs_depth not in IBVS_DEPTH_MODES:
+            raise ConfigError(f"unknown ibvs_depth {self.ibvs_depth!r}; choose one of: "
+                              + ", ".join(IBVS_DEPTH_MODES))
+        if not (math.isfinite(self.goal_distance_scale) and self.goal_distance_scale > 0):
+            raise ConfigError(f"goal_distance_scale must be > 0, got {self.goal_distance_scale}")
         if self.goal_distance_estimate_m is not None and not (
             math.isfinite(self.goal_distance_estimate_m) and self.goal_distance_estimate_m > 0
         ):
@@ -190,30 +185,6 @@ class Scenario:
         if self.gain > MAX_GAIN:
             raise ConfigError(f"gain must be at most {MAX_GAIN:g} 1/s (a time constant of "
                               f"{1 / MAX_GAIN:g} s), got {self.gain:g}")
-        check_simulator_config(self.simulator_config)
-        X_OD = fixed_pose(self.X_OD, "X_OD")
-        if not X_OD.inverse().translation()[2] > 0.0:
-            raise ConfigError("X_OD: the target origin must be in front of the goal camera")
-        if self.sensor.rendered:
-            check_rendered_goal(self.camera, self.target, X_OD, self.sensor.dot_radius_m)
-        if not external_estimator:
-            try:
-                check_target_for(self.resolved_estimator(), self.target)
-            except ValueError as error:
-                raise ConfigError(f"{error} (estimator {self.resolved_estimator()})") from None
-        if self.arm is not None:  # its fields (the model and its reach: where it is built)
-            try:
-                self.arm.validate()
-            except ValueError as error:
-                raise ConfigError(str(error)) from None
-        if self.saturation is not None:
-            self.saturation.validate()
-        if self.adaptive_gain is not None:
-            self.adaptive_gain.validate()
-            if self.adaptive_gain.gain_at_zero > MAX_GAIN:
-                raise ConfigError(f"adaptive_gain.gain_at_zero must be at most {MAX_GAIN:g} "
-                                  f"1/s, got {self.adaptive_gain.gain_at_zero:g}")
-        self._check_cost()
 
     def _check_cost(self) -> None:
         """Refuse a run that could cost more than ``limits`` (drake_vs.config.cost)."""

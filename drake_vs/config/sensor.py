@@ -5,6 +5,7 @@ import dataclasses as dc
 import math
 
 from drake_vs.config.camera import PinholeCamera
+from drake_vs.errors import ConfigError
 
 # A rendered camera's frame period when none is given, s (30 frames per second).
 DEFAULT_RENDERED_FRAME_PERIOD_S = 1.0 / 30.0
@@ -38,25 +39,25 @@ class Sensor:
         return self.frame_period_s
 
     def validate(self) -> None:
-        """Raise ValueError naming the first invalid field."""
+        """Raise ConfigError naming the first invalid field."""
         if not (math.isfinite(self.dot_radius_m) and self.dot_radius_m > 0):
-            raise ValueError(f"sensor.dot_radius_m must be > 0, got {self.dot_radius_m}")
+            raise ConfigError(f"sensor.dot_radius_m must be > 0, got {self.dot_radius_m}")
         if self.frame_period_s is not None and not (
             math.isfinite(self.frame_period_s) and self.frame_period_s > 0
         ):
-            raise ValueError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
+            raise ConfigError(f"sensor.frame_period_s must be > 0, got {self.frame_period_s}")
         if not (math.isfinite(self.noise_std_px) and self.noise_std_px >= 0):
-            raise ValueError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
+            raise ConfigError(f"sensor.noise_std_px must be >= 0, got {self.noise_std_px}")
         if self.noise_std_px > 0 and self.resolved_frame_period_s() is None:
-            raise ValueError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
+            raise ConfigError("sensor.noise_std_px needs sensor.frame_period_s (noise is drawn "
                              "once per frame)")
         if not (isinstance(self.latency_frames, int) and self.latency_frames >= 0):
-            raise ValueError(f"sensor.latency_frames must be a whole number >= 0, got "
+            raise ConfigError(f"sensor.latency_frames must be a whole number >= 0, got "
                              f"{self.latency_frames!r}")
         if self.latency_frames > 0 and self.resolved_frame_period_s() is None:
-            raise ValueError("sensor.latency_frames needs sensor.frame_period_s")
+            raise ConfigError("sensor.latency_frames needs sensor.frame_period_s")
         if not 0 <= self.noise_seed < 2**63:
-            raise ValueError(f"sensor.noise_seed must be a whole number >= 0, got "
+            raise ConfigError(f"sensor.noise_seed must be a whole number >= 0, got "
                              f"{self.noise_seed!r}")
 
 
@@ -71,12 +72,12 @@ class Calibration:
     principal_point_offset_px: list[float] = dc.field(default_factory=lambda: [0.0, 0.0])
 
     def validate(self) -> None:
-        """Raise ValueError naming the first invalid field."""
+        """Raise ConfigError naming the first invalid field."""
         if not (math.isfinite(self.focal_scale) and self.focal_scale > 0):
-            raise ValueError(f"calibration.focal_scale must be > 0, got {self.focal_scale}")
+            raise ConfigError(f"calibration.focal_scale must be > 0, got {self.focal_scale}")
         offset = self.principal_point_offset_px
         if len(offset) != 2 or not all(math.isfinite(v) for v in offset):
-            raise ValueError("calibration.principal_point_offset_px needs 2 finite values")
+            raise ConfigError("calibration.principal_point_offset_px needs 2 finite values")
 
     def assumed(self, camera: PinholeCamera) -> PinholeCamera:
         """The intrinsics the estimators and laws believe in."""

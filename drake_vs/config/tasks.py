@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from drake_vs.errors import ConfigError
+
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
     from pydrake.math import RigidTransform
 
@@ -63,14 +65,14 @@ TASKS: dict[str, TaskSpec] = {
 
 
 def check_task(task: str, amount: float) -> TaskSpec:
-    """Return the task's spec, or raise ValueError naming what is wrong."""
+    """Return the task's spec, or raise ConfigError naming what is wrong."""
     if task not in TASKS:
-        raise ValueError(f"unknown task {task!r}; choose one of: {', '.join(TASKS)}")
+        raise ConfigError(f"unknown task {task!r}; choose one of: {', '.join(TASKS)}")
     spec = TASKS[task]
     if not math.isfinite(amount):
-        raise ValueError(f"amount must be finite, got {amount}")
+        raise ConfigError(f"amount must be finite, got {amount}")
     if not spec.contains(amount):
-        raise ValueError(
+        raise ConfigError(
             f"amount {amount:g} is out of range for {task}: valid {spec.range_text()}"
         )
     return spec

@@ -3,16 +3,12 @@ estimate (docs/setup.md)."""
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
+from drake_vs.config.scenario import Scenario
 from drake_vs.control.homography_based import plane_distance_from_goal
 from drake_vs.geometry import interaction_matrix
 from drake_vs.plant.projection import points_in_camera, project
-
-# A drake_vs.config.scenario.Scenario: configuration lies above the systems, which read it only.
-Scenario = Any
 
 
 def goal_distance_estimate(scenario: Scenario) -> float:

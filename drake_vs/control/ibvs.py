@@ -14,6 +14,7 @@ from numba import njit
 from pydrake.math import RigidTransform
 
 from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.scenario import IBVS_DEPTH_MODES
 from drake_vs.control.goal import image_law_arguments
 from drake_vs.control.image_based import ImageBasedController, desired_view
 from drake_vs.geometry import (
@@ -23,7 +24,8 @@ from drake_vs.geometry import (
 )
 from drake_vs.registry import LawInfo
 
-DEPTH_MODES = ("current", "desired", "mean")
+# The depth modes, as a scenario names them (ibvs_depth).
+DEPTH_MODES = IBVS_DEPTH_MODES
 
 
 def ibvs_interaction_matrix(xy: np.ndarray, Z: np.ndarray, xy_star: np.ndarray,

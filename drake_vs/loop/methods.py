@@ -3,9 +3,16 @@ the pose estimators that serve each: the built-in ones of ``drake_vs.registry``,
 of installed packages; a law from outside the package (``package.module:Name`` or an
 installed short name) is ``drake_vs.loop.plugins``'s."""
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 from drake_vs import registry
 from drake_vs.errors import ConfigError
 from drake_vs.loop import plugins
+
+if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
+    from drake_vs.config.scenario import Scenario
 
 
 def law_names() -> list[str]:
@@ -46,6 +53,16 @@ def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
         _check_declared_estimators(method, info.estimators)
         return tuple(info.estimators)
     return registry.estimators_giving(plugins.law_reads(method, law_arguments))
+
+
+def resolved_estimator(scenario: Scenario) -> str:
+    """The estimator a scenario's run uses: its ``estimator``, or for "auto" the law's default
+    (for a law from outside the package, the first built-in estimator that gives what it
+    reads; "none" for a law that reads no estimate)."""
+    if scenario.estimator != "auto":
+        return scenario.estimator
+    estimators = estimators_of(scenario.method, scenario.law_arguments())
+    return estimators[0] if estimators else registry.NO_ESTIMATOR
 
 
 def _check_declared_estimators(method: str, estimators: object) -> None:

@@ -12,6 +12,7 @@ from drake_vs.arm.metrics import ArmMetrics
 from drake_vs.arm.model import ArmModel
 from drake_vs.config.scenario import Scenario
 from drake_vs.geometry import rotations_from_quaternions
+from drake_vs.loop.methods import resolved_estimator
 from drake_vs.simulation import metrics
 
 
@@ -62,7 +63,7 @@ class RunResult:
         """Metrics plus integrator statistics and wall time, JSON-ready (None for NaN)."""
         data = {
             "method": self.scenario.method,
-            "estimator": self.scenario.resolved_estimator(),
+            "estimator": resolved_estimator(self.scenario),
             "task": self.scenario.task,
             "amount": float(self.scenario.amount),
             **self.metrics.as_dict(),

@@ -28,6 +28,7 @@ from tqdm import tqdm
 from drake_vs.errors import ConfigError
 from drake_vs.files import check_writable_folder
 from drake_vs.interrupts import sigint_ignored
+from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 from drake_vs.simulation.simulate import run
 from drake_vs.studies.cache_tag import check_not_in_a_cache
@@ -266,7 +267,7 @@ def run_specs(specs: list[RunSpec], *, results_dir: Path, executor: Executor,
     missing = [job for job in jobs.values() if not store.has(job.key, trajectory=job.trajectory)]
     for group in batches(missing, 1 + len(missing)):  # each loop to build, before any runs
         scenario = group[0].spec.scenario()
-        scenario.validate()
+        check_scenario(scenario)
         check_buildable(scenario)
     if missing:  # a read-only cache is named now, not after the first batch
         check_writable_folder(store.folder)

@@ -11,6 +11,7 @@ from drake_vs.config.fields import check_fields
 from drake_vs.config.scenario import Scenario, scenario_with
 from drake_vs.config.tasks import TASKS, check_task
 from drake_vs.errors import ConfigError
+from drake_vs.loop.checks import check_scenario as check_scenario_runs
 from drake_vs.loop.methods import check_methods
 
 # The most runs a study makes unless its max_runs is raised: each run is a RunSpec in memory
@@ -101,7 +102,7 @@ def check_laws(names: list[str], name: str) -> None:
 def check_scenario(scenario: Scenario, name: str, **changes) -> None:
     """Validate ``scenario`` with a run's ``changes``; its errors prefixed by ``name``."""
     try:
-        scenario_with(scenario, **changes).validate()
+        check_scenario_runs(scenario_with(scenario, **changes))
     except ConfigError as error:
         raise ConfigError(f"{name}: {error}") from None
 

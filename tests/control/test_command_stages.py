@@ -16,10 +16,11 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput
 from support.law_inputs import X_OD
 
+from drake_vs.config.command_shaping import AdaptiveGainConfig, VelocityLimits
 from drake_vs.control import AdaptiveGain, PbvsController, TwistSaturation
 from drake_vs.errors import ConfigError
 from drake_vs.estimation import TruePoseEstimator
-from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits, add_command_stages
+from drake_vs.loop.command_stages import add_command_stages
 from drake_vs.plant.kinematics import CameraKinematics
 from drake_vs.presentation.config_reference import field_comments
 

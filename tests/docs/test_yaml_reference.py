@@ -7,12 +7,12 @@ import re
 import sys
 from pathlib import Path
 
-from drake_vs.arm.config import ArmConfig
+from drake_vs.config.arm import ArmConfig
 from drake_vs.config.camera import PinholeCamera, Target
+from drake_vs.config.command_shaping import AdaptiveGainConfig, VelocityLimits
 from drake_vs.config.cost import Limits
 from drake_vs.config.scenario import Scenario
 from drake_vs.config.sensor import Calibration, Sensor
-from drake_vs.loop.command_stages import AdaptiveGainConfig, VelocityLimits
 from drake_vs.presentation.config_reference import reference_markdown
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.benchmark import Study
@@ -73,7 +73,7 @@ def test_types_and_defaults_are_the_classes():
 
 
 def test_a_field_added_to_a_copy_of_the_class_appears(tmp_path: Path):
-    source = (ROOT / "drake_vs" / "camera_realism.py").read_text(encoding="utf-8")
+    source = (ROOT / "drake_vs" / "config" / "sensor.py").read_text(encoding="utf-8")
     anchor = "    noise_seed: int = 0\n"
     assert anchor in source
     added = anchor + "    # Frames dropped per second, on average.\n    dropped_fps: float = 0.5\n"

@@ -15,6 +15,7 @@ from support.own_law import drake_vs
 
 from drake_vs.config.scenario import scenario_with
 from drake_vs.loop import plugins
+from drake_vs.loop.methods import resolved_estimator
 from drake_vs.presentation import plots
 from drake_vs.presentation.style import law_colour, law_marker, law_name
 from drake_vs.simulation.simulate import run
@@ -79,7 +80,7 @@ def test_its_title_colour_marker_and_estimators_are_its_own(declared, capsys):
     assert "true, fiore" in row  # its own default first, not the built-in order
     result = run(scenario=scenario_with(method=NAME, task="optical-axis-rotation",
                                         amount=90.0))
-    assert result.scenario.resolved_estimator() == "true"
+    assert resolved_estimator(result.scenario) == "true"
     pbvs = run(scenario=scenario_with(method="pbvs", estimator="true",
                                       task="optical-axis-rotation", amount=90.0))
     # PBVS's angle decays as e^(−λt): three times the gain, a third of the time.

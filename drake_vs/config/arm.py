@@ -7,6 +7,7 @@ import numbers
 from pydrake.common.schema import Transform
 
 from drake_vs.config.fields import fixed_pose
+from drake_vs.errors import ConfigError
 
 MAPPINGS = ("dls", "dik")
 
@@ -63,21 +64,21 @@ class ArmConfig:
     limit_reached_margin: float = 1e-3
 
     def validate(self, num_joints: int | None = None) -> None:
-        """Raise ValueError naming the first invalid field (joint counts once known)."""
+        """Raise ConfigError naming the first invalid field (joint counts once known)."""
         fixed_pose(self.X_FC, "arm.X_FC")
         if self.X_WB is not None:
             fixed_pose(self.X_WB, "arm.X_WB")
         if self.mapping not in MAPPINGS:
-            raise ValueError(f"unknown arm.mapping {self.mapping!r}; choose one of: "
+            raise ConfigError(f"unknown arm.mapping {self.mapping!r}; choose one of: "
                              + ", ".join(MAPPINGS))
         for name in ("dls_max_damping", "dls_singular_value_threshold"):
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"arm.{name} must be a finite number >= 0, got {value!r}")
+                raise ConfigError(f"arm.{name} must be a finite number >= 0, got {value!r}")
         for name in ("dik_time_step_s", "limit_reached_margin"):
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
-                raise ValueError(f"arm.{name} must be a finite positive number, got {value!r}")
+                raise ConfigError(f"arm.{name} must be a finite positive number, got {value!r}")
         lists = {"goal_joint_positions_deg": self.goal_joint_positions_deg,
                  "initial_joint_positions_deg": self.initial_joint_positions_deg,
                  "velocity_limits_deg_s": self.velocity_limits_deg_s}
@@ -85,19 +86,19 @@ class ArmConfig:
             if values is None:
                 continue
             if not all(isinstance(v, numbers.Real) and math.isfinite(v) for v in values):
-                raise ValueError(f"arm.{name} must hold finite numbers")
+                raise ConfigError(f"arm.{name} must hold finite numbers")
             if num_joints is not None and len(values) != num_joints:
-                raise ValueError(f"arm.{name} needs {num_joints} values (one per joint), "
+                raise ConfigError(f"arm.{name} needs {num_joints} values (one per joint), "
                                  f"got {len(values)}")
         if self.velocity_limits_deg_s is not None and min(self.velocity_limits_deg_s) <= 0:
-            raise ValueError("arm.velocity_limits_deg_s must be positive")
+            raise ConfigError("arm.velocity_limits_deg_s must be positive")
         if self.position_limits_deg is not None:
             limits = self.position_limits_deg
             if num_joints is not None and len(limits) != num_joints:
-                raise ValueError(f"arm.position_limits_deg needs {num_joints} [lower, upper] "
+                raise ConfigError(f"arm.position_limits_deg needs {num_joints} [lower, upper] "
                                  f"pairs, got {len(limits)}")
             for i, pair in enumerate(limits):
                 if (len(pair) != 2 or not all(math.isfinite(v) for v in pair)
                         or not pair[0] < pair[1]):
-                    raise ValueError(f"arm.position_limits_deg[{i}] must be finite "
+                    raise ConfigError(f"arm.position_limits_deg[{i}] must be finite "
                                      f"[lower, upper] with lower < upper, got {pair}")

@@ -1,0 +1,47 @@
+"""The checks of a scenario that need the laws, the estimators or the renderer: its method by
+name, the estimator that serves it, the target that estimator needs and a rendered goal.
+
+``check_scenario`` is what every entry point calls before a run: the configuration's own
+checks (``Scenario.validate``), then these. What needs a built system (a law's demands on
+the target and goal, the arm's model and reach) is checked where the loop is built
+(``drake_vs.loop.diagram.check_buildable``)."""
+
+from drake_vs.config.fields import check_fields, fixed_pose
+from drake_vs.config.scenario import Scenario
+from drake_vs.errors import ConfigError
+from drake_vs.estimation import check_target_for
+from drake_vs.loop import plugins
+from drake_vs.loop.methods import METHODS, check_methods, estimators_of, resolved_estimator
+from drake_vs.rendering.scene import check_rendered_goal
+
+
+def check_scenario(scenario: Scenario) -> None:
+    """Raise ConfigError naming the first thing in ``scenario`` that cannot run."""
+    check_fields(scenario)
+    check_methods([scenario.method])
+    scenario.validate()
+    if scenario.method not in METHODS:  # made once (and cached) to check its ports
+        plugins.law_reads(scenario.method, scenario.law_arguments())
+    check_estimator(scenario)
+    if scenario.sensor.rendered:
+        check_rendered_goal(scenario.camera, scenario.target,
+                            fixed_pose(scenario.X_OD, "X_OD"), scenario.sensor.dot_radius_m)
+
+
+def check_estimator(scenario: Scenario) -> None:
+    """Raise ConfigError unless the scenario's estimator serves its law and its target (an
+    estimator from outside the package must load; what it gives is checked where the loop
+    is built)."""
+    if plugins.is_external(scenario.estimator, plugins.ESTIMATOR_GROUP):
+        plugins.load(scenario.estimator, plugins.ESTIMATOR_GROUP)
+        return
+    if scenario.method in METHODS:
+        allowed = estimators_of(scenario.method, {}) or ("none",)
+        if scenario.estimator != "auto" and scenario.estimator not in allowed:
+            raise ConfigError(f"estimator {scenario.estimator!r} does not serve "
+                              f"{scenario.method}; choose one of: auto, {', '.join(allowed)}")
+    estimator = resolved_estimator(scenario)
+    try:
+        check_target_for(estimator, scenario.target)
+    except ValueError as error:
+        raise ConfigError(f"{error} (estimator {estimator})") from None
