@@ -23,13 +23,14 @@ from drake_vs.config.tasks import initial_pose
 from drake_vs.control.goal import goal_image_px
 from drake_vs.errors import ConfigError
 from drake_vs.loop import plugins
-from drake_vs.loop.command_stages import add_command_stages, check_adaptive_gain
+from drake_vs.loop.command_stages import add_command_stages, check_law_gives_error
 from drake_vs.loop.measurement import add_measurement, add_projection
+from drake_vs.loop.methods import resolved_estimator
 from drake_vs.loop.port_fit import check_inputs, connect, describe, loop_signals
 from drake_vs.plant.kinematics import CameraKinematics
 from drake_vs.plant.projection import CameraProjection
 from drake_vs.plant.world import X_WO
-from drake_vs.rendering.sphere_image import dot_diameters_px
+from drake_vs.rendering.rendered_camera import prime_tracker
 from drake_vs.rendering.tracker import DotTracker
 
 
@@ -92,15 +93,9 @@ class ServoLoop:
         """Fill the frame holds and delay lines with the image at the initial time, as if
         the camera had been still before it (their default state is zeros); start the
         tracker of a rendered camera at the initial image."""
-        projection_context = self.projection.GetMyContextFromRoot(root_context)
         if self.tracker is not None:
-            depths = self.projection.GetOutputPort("depths").Eval(projection_context)
-            self.tracker.prime(self.tracker.GetMyMutableContextFromRoot(root_context),
-                               self.projection.GetOutputPort("image_points").Eval(
-                                   projection_context),
-                               dot_diameters_px(scenario.camera.focal_px,
-                                                scenario.sensor.dot_radius_m, depths),
-                               tuple(scenario.camera.image_size_px))
+            prime_tracker(self.tracker, root_context, self.projection, scenario)
+        projection_context = self.projection.GetMyContextFromRoot(root_context)
         for name, stage in self.sensor_stages:
             value = self.projection.GetOutputPort(name).Eval(projection_context)
             context = stage.GetMyMutableContextFromRoot(root_context)
@@ -115,7 +110,7 @@ def make_estimator(scenario: Scenario, s_star: np.ndarray) -> tuple[LeafSystem |
         ConfigError: for an estimator from outside the package that cannot be made
             (drake_vs.loop.plugins).
     """
-    name = scenario.resolved_estimator()
+    name = resolved_estimator(scenario)
     if name == registry.NO_ESTIMATOR:
         return None, ""
     if plugins.is_external(name, plugins.ESTIMATOR_GROUP):
@@ -164,16 +159,16 @@ def check_buildable(scenario: Scenario) -> None:
     ``make_diagram`` makes, without building it)."""
     controller = make_controller(scenario)
     estimator = make_estimator(scenario, goal_image_px(scenario))[0]
-    plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
+    plugins.check_estimate(scenario.method, resolved_estimator(scenario), controller,
                            estimator)
     given = loop_signals(len(scenario.target.points_O))
     if estimator is not None:
-        check_inputs(estimator, given, f"estimator {scenario.resolved_estimator()!r}")
+        check_inputs(estimator, given, f"estimator {resolved_estimator(scenario)!r}")
         estimate = plugins.estimate_of(estimator)
         given[estimate] = describe(estimator.GetOutputPort(estimate))
     check_inputs(controller, given, f"law {scenario.method!r}")
     if scenario.adaptive_gain is not None:
-        check_adaptive_gain(controller, scenario.method)
+        check_law_gives_error(controller, scenario.method)
     if scenario.arm is not None:
         arm_placement_for(scenario)
 
@@ -227,14 +222,14 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     sources = dict(measurement.sources)
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)
-    plugins.check_estimate(scenario.method, scenario.resolved_estimator(), controller,
+    plugins.check_estimate(scenario.method, resolved_estimator(scenario), controller,
                            estimator_system)
     estimator = None
     if estimator_system is not None:
         estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
         connect(builder, X_WC if estimator_input == "X_WC" else image_points,
                 estimator.GetInputPort(estimator_input),
-                f"estimator {scenario.resolved_estimator()!r}")
+                f"estimator {resolved_estimator(scenario)!r}")
         given = plugins.estimate_of(estimator)
         sources[given] = estimator.GetOutputPort(given)
     # Each controller input is fed by name: X_CO or homography from the estimator,
@@ -264,7 +259,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder.ExportOutput(sources["depths"], "depths")
     builder.ExportOutput(V_C, "V_C")
     diagram = builder.Build()
-    diagram.set_name(f"servo_loop[{scenario.method}, {scenario.resolved_estimator()}"
+    diagram.set_name(f"servo_loop[{scenario.method}, {resolved_estimator(scenario)}"
                      + ("]" if arm is None else f", arm {scenario.arm.mapping}]"))
     return ServoLoop(
         diagram=diagram,

@@ -10,7 +10,7 @@ from pydrake.systems.primitives import DiscreteTimeDelay, ZeroOrderHold
 
 from drake_vs.config.scenario import Scenario
 from drake_vs.plant.projection import CameraProjection
-from drake_vs.rendering.scene import add_target_scene
+from drake_vs.rendering.rendered_camera import add_rendered_image_points
 from drake_vs.rendering.tracker import DotTracker
 
 
@@ -66,13 +66,7 @@ def add_measurement(builder: DiagramBuilder, scenario: Scenario, projection: Cam
         sources[name] = port
     if not sensor.rendered:
         return Measurement(sources, stages)
-    color_image = add_target_scene(
-        builder, camera=scenario.camera, target=scenario.target, X_WO=X_WO,
-        X_OD=scenario.goal_pose(), dot_radius_m=sensor.dot_radius_m, X_WC=X_WC)
-    tracker = builder.AddNamedSystem("dot_tracker", DotTracker(
-        count=count, frame_period_s=period, latency_frames=sensor.latency_frames,
-        noise_std_px=sensor.noise_std_px, noise_seed=sensor.noise_seed))
-    builder.Connect(color_image, tracker.get_input_port())
+    tracker = add_rendered_image_points(builder, scenario, X_WC, X_WO)
     sources["image_points"] = tracker.get_output_port()
     return Measurement(sources, stages, tracker)
 

@@ -11,7 +11,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
 from drake_vs.config.camera import PinholeCamera, Target
-from drake_vs.geometry import transform_points
+from drake_vs.geometry import rotation_of_unit_quaternion, transform_points
 
 # Frames of noise drawn at a time; block b comes from the generator seeded by (seed, b), so a
 # frame's noise depends only on the seed and the frame's index.
@@ -180,3 +180,20 @@ class CameraProjection(LeafSystem):
 
     def _calc_depths(self, context, output) -> None:
         output.SetFromVector(self._image(context)[1])
+
+
+def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
+    return state_image(np.ascontiguousarray(state, dtype=float),
+                        np.ascontiguousarray(p_WP, dtype=float), *camera.pinhole_parameters())
+
+
+@njit(cache=True)
+def state_image(state: np.ndarray, p_WP: np.ndarray, focal: float, c_u: float, c_v: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """``ideal_image`` compiled, on the pinhole parameters: for compiled callers."""
+    w, x, y, z = state[0], state[1], state[2], state[3]
+    scale = 1.0 / np.sqrt(w * w + x * x + y * y + z * z)
+    R_WC = rotation_of_unit_quaternion(w * scale, x * scale, y * scale, z * scale)
+    return pixels_and_depths((p_WP - state[4:7]) @ R_WC, focal, c_u, c_v)

@@ -77,7 +77,7 @@ def camera_pose(result: RunResult, axes=None):
 def rotation_from_goal(result: RunResult) -> np.ndarray:
     """θu(R_DC(t)) (n×3, rad): the camera's rotation relative to the goal."""
     from drake_vs.geometry import theta_u
-    from drake_vs.loop.diagram import X_WO
+    from drake_vs.plant.world import X_WO
 
     R_WD = (X_WO @ result.scenario.goal_pose()).rotation().matrix()
     return np.array([theta_u(R_WD.T @ R) for R in rotations_from_quaternions(result.q_WC)])

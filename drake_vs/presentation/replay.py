@@ -23,7 +23,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs.config.camera import PinholeCamera
 from drake_vs.files import write_text_atomically
-from drake_vs.loop.diagram import X_WO
+from drake_vs.plant.world import X_WO
 from drake_vs.presentation.replay_arm import arm_path, arm_shown, draw_arm
 from drake_vs.presentation.replay_view import camera_view_panel, measured_at
 from drake_vs.presentation.style import law_colour, law_name, law_rgb

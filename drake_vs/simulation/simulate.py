@@ -16,21 +16,23 @@ import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import EventStatus
 
-from drake_vs.arm.run_metrics import arm_run_metrics
 from drake_vs.config.fields import plain
 from drake_vs.config.keys import config_key
 from drake_vs.config.scenario import ConfigError, Scenario
 from drake_vs.geometry import DegenerateGeometryError, rotations_from_quaternions
 from drake_vs.interrupts import counting_ctrl_c
 from drake_vs.loop import plugins
-from drake_vs.loop.diagram import X_WO, ServoLoop, Start, make_diagram
+from drake_vs.loop.checks import check_scenario
+from drake_vs.loop.diagram import ServoLoop, Start, make_diagram
 from drake_vs.plant.kinematics import pose_state
-from drake_vs.plant.projection import points_in_cameras, project_many
+from drake_vs.plant.projection import ideal_image, points_in_cameras, project_many
+from drake_vs.plant.world import X_WO
 from drake_vs.rendering.scene import in_render_thread
 from drake_vs.simulation import metrics
+from drake_vs.simulation.arm_metrics import arm_run_metrics
 from drake_vs.simulation.dense_output import hermite, hermite_state
 from drake_vs.simulation.result import RunResult
-from drake_vs.simulation.termination import Termination, ideal_image
+from drake_vs.simulation.termination import Termination
 
 
 def loop_key(scenario: Scenario) -> str:
@@ -124,7 +126,7 @@ def run(*, scenario: Scenario) -> RunResult:
     """
     if not isinstance(scenario, Scenario):
         raise ConfigError(f"run needs a Scenario, got {type(scenario).__name__}")
-    scenario.validate()
+    check_scenario(scenario)
     scenario = plain(scenario)  # numpy scalars as Python numbers
     plugins.check_current(scenario.method, plugins.LAW_GROUP)  # not edited since imported
     plugins.check_current(scenario.estimator, plugins.ESTIMATOR_GROUP)

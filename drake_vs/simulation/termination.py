@@ -10,30 +10,14 @@ from numba import njit
 from pydrake.systems.framework import EventStatus
 
 from drake_vs.arm.setup import outside_limits
-from drake_vs.config.camera import PinholeCamera
 from drake_vs.config.scenario import Scenario
-from drake_vs.geometry import DegenerateGeometryError, rotation_of_unit_quaternion
+from drake_vs.geometry import DegenerateGeometryError
 from drake_vs.interrupts import raise_if_stop_requested
-from drake_vs.loop.diagram import X_WO, ServoLoop
-from drake_vs.plant.projection import pixels_and_depths
+from drake_vs.loop.diagram import ServoLoop
+from drake_vs.plant.projection import state_image
 from drake_vs.plant.trial_stages import law_error
-
-
-def ideal_image(state: np.ndarray, camera: PinholeCamera, p_WP: np.ndarray
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """(pixels (2N,), depths (N,)) of points p_WP seen from a camera state [q_WC, p_WC]."""
-    return _ideal_image(np.ascontiguousarray(state, dtype=float),
-                        np.ascontiguousarray(p_WP, dtype=float), *camera.pinhole_parameters())
-
-
-@njit(cache=True)
-def _ideal_image(state: np.ndarray, p_WP: np.ndarray, focal: float, c_u: float, c_v: float
-                 ) -> tuple[np.ndarray, np.ndarray]:
-    w, x, y, z = state[0], state[1], state[2], state[3]
-    scale = 1.0 / np.sqrt(w * w + x * x + y * y + z * z)
-    R_WC = rotation_of_unit_quaternion(w * scale, x * scale, y * scale, z * scale)
-    return pixels_and_depths((p_WP - state[4:7]) @ R_WC, focal, c_u, c_v)
-
+from drake_vs.plant.world import X_WO
+from drake_vs.rendering.rendered_camera import tracker_loss
 
 # What _first_problem found, in the order checked.
 _NONE, _NOT_FINITE, _TOO_FAR, _BEHIND, _LEFT_IMAGE, _CONVERGED = range(6)
@@ -55,7 +39,7 @@ def _first_problem(state: np.ndarray, p_WP: np.ndarray, p_WO: np.ndarray, max_di
     distance = np.sqrt(np.sum((p_WC - p_WO) ** 2))
     if distance > max_distance:
         return _TOO_FAR, -1, distance
-    image_points, depths = _ideal_image(state, p_WP, focal, c_u, c_v)
+    image_points, depths = state_image(state, p_WP, focal, c_u, c_v)
     nearest = np.argmin(depths)
     if depths[nearest] <= 0.0:
         return _BEHIND, nearest, depths[nearest]
@@ -160,7 +144,7 @@ class Termination:
                      f"integrator steps by t = {t:.4g} s (a stiff law, or state of the law's "
                      "own that runs away?); raise limits.max_steps to go on")
         if self._tracker is not None and (found is None or found[0] == "converged"):
-            found = self._check_tracker(root_context) or found
+            found = tracker_loss(self._tracker, root_context) or found
         if found is not None and found[0] == "diverged" and fault is not None:
             found = ("diverged", found[1] + _met_by_a_stage(fault))
         if found is None and fault is not None and step <= BOUNDARY_STEP * max(1.0, abs(t)):
@@ -174,14 +158,6 @@ class Termination:
             return EventStatus.Succeeded()
         self.reason, self.message = found
         return EventStatus.ReachedTermination(self._diagram, self.message)
-
-    def _check_tracker(self, root_context) -> tuple[str, str] | None:
-        """A dot that the rendered camera's tracker lost (at a frame)."""
-        lost = self._tracker.lost(self._tracker.GetMyContextFromRoot(root_context))
-        if lost is None:
-            return None
-        loss, time_s = lost
-        return "features_lost", f"{loss.describe()} at t = {time_s:.4g} s"
 
     def _check_law(self, context, t: float) -> tuple[str, str] | None:
         """Degenerate geometry of the law (or the arm's mapping) at an accepted state."""
