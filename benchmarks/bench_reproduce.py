@@ -12,7 +12,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_vs.presentation.reproduce import reproduce
+from drake_vs.api import reproduce
 from drake_vs.studies.benchmark import Study
 
 

@@ -9,7 +9,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.api import run_studies
 from drake_vs.studies.study_file import load_study_file
 
 

@@ -16,6 +16,8 @@ _EXPORTS = {
     "Scenario": "drake_vs.config.scenario",
     "load_scenario": "drake_vs.config.scenario",
     "run": "drake_vs.simulation.simulate",
+    "reproduce": "drake_vs.api",
+    "run_study": "drake_vs.api",
     "run_task": "drake_vs.api",
 }
 

@@ -12,6 +12,7 @@ from pathlib import Path
 from drake_vs.config.tasks import TASKS
 from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
+from drake_vs.studies.study_names import STUDY_NAMES
 
 DESCRIPTION = ("The ``drake-vs`` command line: a thin front end over the library "
                "(docs/command-line.md).")
@@ -90,15 +91,20 @@ def parser() -> argparse.ArgumentParser:
     replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")
 
     study = commands.add_parser(
-        "study", help="convergence-domain, robustness and rendered-camera studies on Dask")
-    study.add_argument("--config", type=Path, help="a YAML file of StudyFile fields "
-                       "(domain:, robustness:, rendered:, dask:)")
+        "study", help="any study by name; without one, the convergence-domain, robustness "
+        "and rendered-camera studies that --config names, on Dask")
+    study.add_argument("name", nargs="?", default=None,
+                       help="one of: " + ", ".join(STUDY_NAMES) + " (default: those --config "
+                       "names)")
+    study.add_argument("--config", type=Path, help="a YAML file of Study fields (benchmark, "
+                       "arm) or StudyFile fields (domain:, robustness:, rendered:, dask:)")
     study.add_argument("--set", dest="overrides", action="append", default=[],
-                       metavar="YAML", help="YAML text of StudyFile fields, after --config")
+                       metavar="YAML", help="YAML text of the same fields, after --config")
     study.add_argument("--scheduler", default=None,
                        help="a Dask scheduler address; default: a LocalCluster here")
     study.add_argument("--workers", type=int, default=None,
-                       help="LocalCluster worker processes (0 = one per core)")
+                       help="LocalCluster (or, for benchmark and arm, pool) worker "
+                       "processes (0 = one per core)")
     study.add_argument("--out", type=Path, default=Path("results"),
                        help="results folder (default: ./results)")
 

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from drake_vs.errors import ConfigError
 from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
+from drake_vs.studies.study_names import POOL_STUDIES, STUDY_NAMES
 
 if TYPE_CHECKING:
     from drake_vs.config.scenario import Scenario
@@ -21,6 +22,7 @@ if TYPE_CHECKING:
 
 def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
     from drake_vs.config.scenario import Scenario, load_scenario, scenario_with
+    from drake_vs.loop.checks import check_scenario
 
     scenario = load_scenario(filename=args.config) if args.config else Scenario()
     for text in args.overrides:
@@ -29,7 +31,7 @@ def _scenario(args: argparse.Namespace, method: str | None = None) -> Scenario:
     chosen = {"estimator": estimator} if estimator is not None else {}
     scenario = scenario_with(scenario, method=method or args.method, task=args.task,
                              amount=args.amount, **chosen)
-    scenario.validate()
+    check_scenario(scenario)
     return scenario
 
 
@@ -171,7 +173,7 @@ def _study(args: argparse.Namespace) -> Study:
 
 def reproduce_command(args: argparse.Namespace) -> int:
     """``drake-vs reproduce``: the benchmark's table, the paper's figures, REPORT.md."""
-    from drake_vs.presentation.reproduce import reproduce
+    from drake_vs.api import reproduce
 
     _check_out(args.out)
     outputs = reproduce(_study(args), args.out)
@@ -188,7 +190,7 @@ def experiment_command(args: argparse.Namespace) -> int:
     if args.name not in EXPERIMENTS:
         raise ConfigError(f"unknown experiment {args.name!r}; choose one of: "
                           + ", ".join(EXPERIMENTS))
-    from drake_vs.presentation.reproduce import experiment
+    from drake_vs.api import experiment
 
     _check_out(args.out)
     for path in experiment(_study(args), args.name, args.out):
@@ -197,16 +199,30 @@ def experiment_command(args: argparse.Namespace) -> int:
 
 
 def study_command(args: argparse.Namespace) -> int:
-    """``drake-vs study``: convergence-domain, robustness and rendered studies on Dask."""
-    from drake_vs.presentation.study_reports import run_studies
-    from drake_vs.studies.study_file import load_study_file
+    """``drake-vs study [NAME]``: any study by name, or the Dask studies a file names."""
+    if args.name is not None and args.name not in STUDY_NAMES:
+        raise ConfigError(f"unknown study {args.name!r}; choose one of: "
+                          + ", ".join(STUDY_NAMES))
+    from drake_vs.api import run_studies, run_study
 
     _check_out(args.out)
-    study = load_study_file(filename=args.config, data=args.overrides)
-    if args.scheduler is not None:
-        study.dask.scheduler = args.scheduler
-    if args.workers is not None:
-        study.dask.workers = args.workers
-    for path in run_studies(study, args.out):
+    if args.name in POOL_STUDIES:
+        if args.scheduler is not None:
+            raise ConfigError(f"--scheduler: the {args.name} study runs on a process pool "
+                              "(--workers), not on Dask")
+        paths = run_study(args.name, _study(args), args.out)
+    else:
+        from drake_vs.studies.kinds import study_kind
+        from drake_vs.studies.study_file import load_study_file
+
+        load = load_study_file if args.name is None else study_kind(args.name).load
+        study = load(filename=args.config, data=args.overrides)
+        if args.scheduler is not None:
+            study.dask.scheduler = args.scheduler
+        if args.workers is not None:
+            study.dask.workers = args.workers
+        paths = (run_studies(study, args.out) if args.name is None
+                 else run_study(args.name, study, args.out))
+    for path in paths:
         print(path)
     return 0

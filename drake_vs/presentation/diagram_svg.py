@@ -18,7 +18,7 @@ from pathlib import Path
 
 from pydrake.systems.framework import Diagram
 
-from drake_vs.arm.config import ArmConfig
+from drake_vs.config.arm import ArmConfig
 from drake_vs.config.scenario import Scenario
 from drake_vs.config.sensor import Sensor
 from drake_vs.errors import RenderError

@@ -1,7 +1,6 @@
-"""``drake-vs study``: convergence-domain, robustness and rendered-camera studies on Dask, with
-their tables, figures and reports."""
+"""The figures and reports of the convergence-domain and robustness studies (the rendered
+study's are ``drake_vs.presentation.rendered_report``'s), drawn from their table rows."""
 
-import functools
 import math
 from pathlib import Path
 
@@ -12,8 +11,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from drake_vs.files import write_text_atomically
-from drake_vs.presentation.rendered_report import rendered_figures, rendered_report
 from drake_vs.presentation.style import (
     figure_text,
     law_cell,
@@ -22,16 +19,9 @@ from drake_vs.presentation.style import (
     markdown_text,
     save_figure,
 )
-from drake_vs.studies.domain import DomainStudy, run_domain_study
-from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
+from drake_vs.studies.domain import DomainStudy
+from drake_vs.studies.robustness import RobustnessStudy
 from drake_vs.studies.statistics import OUTCOMES, success_map, summarise
-from drake_vs.studies.study_file import StudyFile
-from drake_vs.studies.tables import (
-    DOMAIN_COLUMNS,
-    RENDERED_COLUMNS,
-    ROBUSTNESS_COLUMNS,
-    columns_csv,
-)
 
 
 def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[Path]:
@@ -188,44 +178,3 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
     lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
                                        if p.suffix == ".png"] + [""]
     return "\n".join(lines)
-
-
-def _write_study(folder: Path, rows: list[dict], columns: list[str], figures_of, report_of
-                 ) -> list[Path]:
-    """A study's runs.csv, figures and REPORT.md in ``folder``; the paths written."""
-    write_text_atomically(folder / "runs.csv", columns_csv(rows, columns))
-    figures = figures_of(rows, folder / "figures")
-    write_text_atomically(folder / "REPORT.md", report_of(rows, figures))
-    return [folder / "runs.csv", folder / "REPORT.md", *figures]
-
-
-def run_studies(study: StudyFile, out: Path, *, client=None) -> list[Path]:
-    """Run the file's studies; write each one's runs.csv, figures and REPORT.md.
-
-    Raises:
-        ConfigError: when either study is invalid (checked before either runs).
-    """
-    study.validate()
-    written = []
-    if (domain := study.domain) is not None:
-        folder = Path(out) / "domain"
-        rows = run_domain_study(domain, results_dir=folder, dask=study.dask, client=client)
-        written += _write_study(
-            folder, rows, DOMAIN_COLUMNS,
-            lambda rows, figures: domain_figures(domain, rows, figures),
-            lambda rows, figures: domain_report(domain, rows, figures))
-    # The robustness and rendered-camera studies: conditions × starts × laws, each with its
-    # own table, figures and report.
-    conditions = (("robustness", study.robustness, ROBUSTNESS_COLUMNS, robustness_figures,
-                   robustness_report),
-                  ("rendered", study.rendered, RENDERED_COLUMNS, rendered_figures,
-                   rendered_report))
-    for name, chosen, columns, figures_of, report_of in conditions:
-        if chosen is None:
-            continue
-        folder = Path(out) / name
-        rows = run_robustness_study(chosen, results_dir=folder, dask=study.dask, client=client)
-        written += _write_study(
-            folder, rows, columns,
-            functools.partial(figures_of, chosen), functools.partial(report_of, chosen))
-    return written

@@ -23,7 +23,7 @@ from pathlib import Path
 from pydrake.common.schema import Transform
 from pydrake.math import RigidTransform
 
-from drake_vs.arm.config import ArmConfig
+from drake_vs.config.arm import ArmConfig
 from drake_vs.config.fields import check_fields
 from drake_vs.config.scenario import Scenario, scenario_with
 from drake_vs.config.tasks import TASKS, check_task

@@ -174,3 +174,13 @@ def execute(study: Study, *, results_dir: Path, label: str = "runs",
     by_method = {method: trajectory for (method, _, _), trajectory
                  in zip(study.trajectory_runs(), outcome.trajectories, strict=True)}
     return StudyResults(rows, by_method, outcome.ran, time.perf_counter() - start)
+
+
+def experiment_study(study: Study, task: str | None) -> Study:
+    """The study of one experiments/ script: the sweep of ``task`` alone (the study's own, or
+    the task's default), or for None Fig. 7's trajectory run alone; never the arm's."""
+    if task is None:
+        sweeps = [TaskSweep(task=study.trajectory_task, amounts=[study.trajectory_amount])]
+    else:
+        sweeps = [s for s in study.tasks if s.task == task] or [TaskSweep(task=task)]
+    return dc.replace(study, tasks=sweeps, arm=None)

@@ -4,7 +4,7 @@ import dataclasses as dc
 from pathlib import Path
 
 from drake_vs.config.fields import check_fields
-from drake_vs.config.scenario import layer_yaml
+from drake_vs.config.yaml_layers import layer_yaml
 from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy
@@ -45,15 +45,17 @@ class StudyFile:
         self.dask.validate()
 
 
-def load_study_file(*, filename: Path | None = None, data: str | list[str] | None = None
-                    ) -> StudyFile:
-    """Defaults, then a YAML file, then YAML texts, through ``yaml_load_typed``.
+def load_study_file(*, filename: Path | None = None, data: str | list[str] | None = None,
+                    defaults: StudyFile | None = None) -> StudyFile:
+    """``defaults`` (an empty StudyFile if None), then a YAML file, then YAML texts, through
+    ``yaml_load_typed``.
 
     Raises:
         ConfigError: for a missing file, an unknown field, a wrong type, an invalid value,
             or no study.
     """
-    study = layer_yaml(StudyFile, StudyFile(), filename=filename, texts=yaml_texts(data),
+    study = layer_yaml(StudyFile, defaults if defaults is not None else StudyFile(),
+                       filename=filename, texts=yaml_texts(data),
                        what="study configuration")
     study.validate()
     return study

@@ -15,9 +15,9 @@ import matplotlib.image
 import pytest
 
 from drake_vs import ConfigError
+from drake_vs.api import reproduce
 from drake_vs.presentation.arm_report import claim_verdict
 from drake_vs.presentation.findings import findings
-from drake_vs.presentation.reproduce import reproduce
 from drake_vs.studies.benchmark import load_study
 from drake_vs.studies.tables import METRIC_COLUMNS, TABLE_COLUMNS
 

@@ -9,7 +9,7 @@ import dask
 import pytest
 
 from drake_vs import ConfigError
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.api import run_studies
 from drake_vs.studies.dask_cluster import DaskConfig, connect
 from drake_vs.studies.domain import DomainStudy, run_domain_study
 from drake_vs.studies.sampling import PoseSampling

@@ -1,6 +1,6 @@
 """Convergence-domain studies: the same table whatever the number of workers."""
 
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.api import run_studies
 from drake_vs.studies.study_file import load_study_file
 
 

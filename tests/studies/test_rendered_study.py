@@ -5,8 +5,8 @@ import csv
 
 import pytest
 
+from drake_vs.api import run_studies
 from drake_vs.config.scenario import ConfigError
-from drake_vs.presentation.study_reports import run_studies
 from drake_vs.studies.rendered import RenderedStudy
 from drake_vs.studies.study_file import load_study_file
 

@@ -4,7 +4,7 @@ conditions themselves are tested in tests/test_sensor.py)."""
 import pytest
 
 from drake_vs import ConfigError, run_task
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.api import run_studies
 from drake_vs.studies.robustness import Condition, RobustnessStudy
 from drake_vs.studies.study_file import load_study_file
 from drake_vs.studies.sweeps import TaskSweep

@@ -54,7 +54,7 @@ def test_presenting_code_keeps_the_cache_valid(package, tmp_path, edit):
 
 @pytest.mark.parametrize("edit", [
     lambda root: append(root / "control" / "pbvs.py", "\n# a changed law\n"),
-    lambda root: append(root / "simulate.py", "\n"),
+    lambda root: append(root / "simulation" / "simulate.py", "\n"),
     lambda root: append(root / "models" / "puma560.urdf", "\n<!-- a changed arm -->\n"),
     lambda root: (root / "control" / "new_law.py").write_text("X = 1\n"),
     lambda root: (root / "models" / "gains.yaml").write_text("gain: 2.0\n"),

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_vs.arm.config import ArmConfig
 from drake_vs.arm.model import bundled_model_file
+from drake_vs.config.arm import ArmConfig
 from drake_vs.config.scenario import Scenario
 from drake_vs.errors import ConfigError
 from drake_vs.studies import store as store_module

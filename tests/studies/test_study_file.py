@@ -3,7 +3,7 @@
 import pytest
 
 from drake_vs import ConfigError
-from drake_vs.presentation.study_reports import run_studies
+from drake_vs.api import run_studies
 from drake_vs.studies.study_file import load_study_file
 
 
