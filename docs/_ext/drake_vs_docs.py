@@ -5,6 +5,8 @@ the code, written into docs/_generated/ at each build so that it cannot go stale
   (drake_vs.presentation.config_reference);
 - ``systems.md``: the systems of the servo loops and their ports
   (drake_vs.presentation.system_ports);
+- ``rooms.svg``: the package's rooms and the imports each may make, drawn from the table in
+  docs/architecture.md (rooms_table);
 - ``laws/<method>.svg`` and ``laws/<method>-runs.md``: each law on every task at a
   representative amount (drake_vs.presentation.law_gallery).
 """
@@ -40,6 +42,18 @@ def write_systems_table() -> None:
     _write(GENERATED / "systems.md", ports_table())
 
 
+def write_rooms_figure() -> None:
+    import subprocess
+
+    from rooms_table import read_rooms, rooms_dot
+
+    from drake_vs.presentation.diagram_svg import graphviz_program
+
+    drawn = subprocess.run([graphviz_program(), "-Tsvg"], input=rooms_dot(read_rooms()),
+                           capture_output=True, text=True, check=True)
+    _write(GENERATED / "rooms.svg", drawn.stdout)
+
+
 def write_law_galleries() -> None:
     import io
 
@@ -66,6 +80,7 @@ def generate(app) -> None:
     start = time.perf_counter()
     write_yaml_reference()
     write_systems_table()
+    write_rooms_figure()
     write_law_galleries()
     print(f"drake_vs_docs: generated docs/_generated in {time.perf_counter() - start:.1f} s")
 
