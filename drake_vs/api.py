@@ -59,7 +59,7 @@ def run_study(name: str, config: Any, out: str | Path, *, client: Any = None) ->
         client: a Dask client to run a Dask study on, instead of a new cluster.
 
     Returns:
-        The paths written: the tables, then the report and figures.
+        The paths written, the tables first, then the report and the figures.
 
     Raises:
         ConfigError: for an unknown study or an invalid configuration, before anything runs.

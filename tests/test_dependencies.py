@@ -24,21 +24,22 @@ def canonical(name: str) -> str:
 
 def imported_modules(folders=RUNTIME_SOURCES) -> dict[str, list[str]]:
     """Top-level third-party module → the files that import it: every ``import`` and
-    ``from … import`` in every module, those inside functions included."""
+    ``from … import`` in every module, those inside functions included (a module beside
+    them, such as a docs extension's own helper, is not third-party)."""
     found: dict[str, list[str]] = {}
-    for folder in folders:
-        for path in sorted((ROOT / folder).rglob("*.py")):
-            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-                if isinstance(node, ast.Import):
-                    names = [alias.name for alias in node.names]
-                elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                    names = [node.module]
-                else:
-                    continue
-                for name in names:
-                    top = name.split(".")[0]
-                    if top in sys.stdlib_module_names or top in ("__future__", "drake_vs"):
-                        continue
+    paths = [path for folder in folders for path in sorted((ROOT / folder).rglob("*.py"))]
+    own = {"__future__", "drake_vs", *(path.stem for path in paths)}
+    for path in paths:
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            else:
+                continue
+            for name in names:
+                top = name.split(".")[0]
+                if top not in sys.stdlib_module_names and top not in own:
                     found.setdefault(top, []).append(str(path.relative_to(ROOT)))
     return found
 

@@ -12,6 +12,7 @@ import pytest
 
 from drake_vs.config.scenario import ConfigError, scenario_with
 from drake_vs.loop import plugins
+from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 from drake_vs.loop.methods import resolved_estimator
 from drake_vs.simulation.simulate import run
@@ -126,7 +127,7 @@ def test_a_short_name_from_an_entry_point(laws_module, monkeypatch):
     assert result.metrics.termination == "converged"
     with pytest.raises(ConfigError, match=r"unknown method 'tripel-pbvs'; choose one of: "
                                           r".*partitioned, triple-pbvs, or package"):
-        scenario_with(method="tripel-pbvs").validate()
+        check_scenario(scenario_with(method="tripel-pbvs"))
 
 
 def test_the_run_key_covers_the_law_module(laws_module):

@@ -6,6 +6,7 @@ import pytest
 
 from drake_vs import cli
 from drake_vs.config.scenario import ConfigError, Scenario, load_scenario, scenario_with
+from drake_vs.loop.checks import check_scenario
 from drake_vs.simulation.simulate import run
 
 
@@ -166,5 +167,5 @@ def test_a_rendered_camera_counts_its_renders_and_their_memory():
 ])
 def test_a_rendered_principal_point_outside_the_image_is_one_line(camera, named):
     scenario = load_scenario(data=f"{{sensor: {{rendered: true}}, camera: {camera}}}")
-    message = _one_line_error(scenario.validate)
+    message = _one_line_error(lambda: check_scenario(scenario))
     assert named in message and "camera.principal_point_px" in message

@@ -11,6 +11,7 @@ import drake_vs
 import drake_vs.cli
 from drake_vs import ConfigError
 from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 
 METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
@@ -28,7 +29,7 @@ def config_error(**arm) -> str:
     building its loop needs) and run_task raise."""
     with pytest.raises(ConfigError) as from_validate:
         checked = scenario(**arm)
-        checked.validate()
+        check_scenario(checked)
         check_buildable(checked)
     with pytest.raises(ConfigError) as from_run:
         drake_vs.run_task(METHOD, TASK, AMOUNT, arm=arm)

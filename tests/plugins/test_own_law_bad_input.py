@@ -12,6 +12,7 @@ from support.own_law import ESTIMATOR, LAW, drake_vs, run_json
 
 from drake_vs import ConfigError
 from drake_vs.config.scenario import scenario_with
+from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 from drake_vs.studies.benchmark import load_study
 from drake_vs.studies.dask_cluster import DaskConfig
@@ -81,7 +82,7 @@ def test_a_bad_law_is_a_config_error_before_a_run(name, problem, estimator):
     scenario = scenario_with(method=name, task="optical-axis-rotation", amount=90.0,
                              estimator=estimator)
     with pytest.raises(ConfigError) as error:
-        scenario.validate()
+        check_scenario(scenario)
         check_buildable(scenario)  # what a study checks of every loop before any runs
     _one_line_naming(str(error.value), name, problem)
 
