@@ -26,6 +26,7 @@ from distributed.scheduler import KilledWorker
 
 from drake_vs.errors import ConfigError
 from drake_vs.interrupts import sigint_ignored
+from drake_vs.studies.dask_logs import quiet_cancel_race, quiet_closed_scheduler
 from drake_vs.studies.executors import Job, Result, run_batch
 from drake_vs.studies.watchdog import (
     STALL_WARNING_S,
@@ -142,27 +143,13 @@ class DaskConfig:
 
 
 class IgnoreInterrupts(WorkerPlugin):
-    """A local worker ignores Ctrl-C, restarted ones too: the study closes its cluster."""
+    """A local worker ignores Ctrl-C, restarted ones too: the study closes its cluster (and
+    the worker does not log the scheduler's going first, drake_vs.studies.dask_logs)."""
 
     def setup(self, worker) -> None:
         if threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-class _CancelRaceFilter(logging.Filter):
-    """Drops the NameError that distributed's ``sync`` logs (through tornado) when Ctrl-C
-    comes before its coroutine has made its future: its ``cancel`` reads that future unset.
-    The interrupt itself goes on as usual; the log would add a traceback to the one line."""
-
-    def filter(self, record: logging.LogRecord) -> bool:
-        error = record.exc_info[1] if record.exc_info else None
-        return not (isinstance(error, NameError) and "'future'" in str(error))
-
-
-def _quiet_cancel_race() -> None:
-    logger = logging.getLogger("tornado.application")
-    if not any(isinstance(f, _CancelRaceFilter) for f in logger.filters):
-        logger.addFilter(_CancelRaceFilter())
+        quiet_closed_scheduler()
 
 
 def connect(config: DaskConfig) -> Client:
@@ -173,7 +160,7 @@ def connect(config: DaskConfig) -> Client:
         ConfigError: for an invalid config, or a scheduler that does not answer in time.
     """
     config.validate()
-    _quiet_cancel_race()
+    quiet_cancel_race()
     timeout = f"{config.connect_timeout_s}s"
     if config.scheduler is None:
         # Each nanny reads its terminate fraction once, when it is made (here); each worker
