@@ -6,7 +6,7 @@
 # ruff and run pytest;
 # installs libegl1 (for the rendered-camera tests) and chromium when missing and it can;
 # then build the documentation, strict (a warning, a broken reference or a page outside the
-# table of contents fails), into docs/_build/html.
+# table of contents fails), into docs/_build/html, and check that it works offline.
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -35,6 +35,8 @@ build_docs() {  # $1: virtual environment folder
   local start=${SECONDS}
   "$1/bin/python" -m sphinx -W --keep-going -n -q -E -b html docs docs/_build/html
   echo "documentation built in $((SECONDS - start)) s: open docs/_build/html/index.html"
+  # The site just built works offline: its formulas typeset, nothing loaded from the web.
+  DRAKE_VS_BUILT_DOCS=docs/_build/html "$1/bin/python" -m pytest -q tests/docs/test_offline_site.py
 }
 
 # The replay's browser test needs Chromium (Debian's package); without it that test is skipped.

@@ -14,6 +14,9 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    # MathJax bundled into the built site (_static/mathjax), not loaded from a CDN: the
+    # formulas show on a machine without a network.
+    "sphinx-mathjax-offline",
     "sphinxarg.ext",
     "drake_vs_docs",
 ]

@@ -125,7 +125,7 @@ def experiment(study: Study, name: str, results_dir: str | Path) -> list[Path]:
     Raises:
         ConfigError: for an unknown experiment or an invalid study.
     """
-    from drake_vs.errors import ConfigError
+    from drake_vs.errors import ConfigError, did_you_mean
     from drake_vs.presentation.experiments import EXPERIMENTS
     from drake_vs.presentation.reproduce import experiment_figures
     from drake_vs.studies.benchmark import experiment_study
@@ -133,7 +133,7 @@ def experiment(study: Study, name: str, results_dir: str | Path) -> list[Path]:
 
     if name not in EXPERIMENTS:
         raise ConfigError(f"unknown experiment {name!r}; choose one of: "
-                          + ", ".join(EXPERIMENTS))
+                          + ", ".join(EXPERIMENTS) + did_you_mean(name, EXPERIMENTS))
     task = EXPERIMENTS[name]
     if task == "arm":
         return run_study("arm", study, results_dir)

@@ -37,6 +37,33 @@ def test_estimator_choice():
         runs["fiore"]["time_to_convergence_s"], abs=1e-9)
 
 
+@pytest.mark.parametrize("command", ["plot", "replay"])
+def test_plot_and_replay_take_run_s_estimator(command):
+    """As docs/command-line.md says: they take the options of run, --estimator included."""
+    from drake_vs.cli import arguments, commands
+
+    args = arguments.parser().parse_args([command, "--method", "pbvs", "--task",
+                                          "y-axis-rotation", "--amount", "20", "--estimator",
+                                          "refined", "--set", "{gain: 2.0}"]
+                                         + (["--html", "x.html"] if command == "replay" else []))
+    scenario = commands._scenario(args, args.method[0])
+    assert (scenario.method, scenario.estimator, scenario.gain) == ("pbvs", "refined", 2.0)
+    wrong = drake_vs(command, "--method", "pbvs", "--task", "y-axis-rotation", "--amount", "20",
+                     "--estimator", "homography", *(["--html", "x.html"] if command == "replay"
+                                                    else []))
+    assert wrong.returncode == 2 and "estimator 'homography' does not serve pbvs" in wrong.stderr
+
+
+def test_the_help_names_every_estimator_and_reads_as_plain_text():
+    for command in ("run", "plot", "replay"):
+        shown = " ".join(drake_vs(command, "--help").stdout.split())
+        for estimator in ("fiore", "true", "refined", "homography", "none"):  # docs/estimators.md
+            assert f"{estimator}," in shown, (command, estimator)
+    top = drake_vs("--help").stdout
+    assert "``" not in top and "drake-vs command line" in top
+    assert "Every law on every task" in drake_vs("showcase", "--help").stdout
+
+
 def test_run_text_and_layered_config(tmp_path):
     config = tmp_path / "fast.yaml"
     config.write_text("gain: 2.0\n")

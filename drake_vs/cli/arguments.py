@@ -12,10 +12,14 @@ from pathlib import Path
 from drake_vs.config.tasks import TASKS
 from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
+from drake_vs.registry import estimator_names
 from drake_vs.studies.study_names import STUDY_NAMES
 
-DESCRIPTION = ("The ``drake-vs`` command line: a thin front end over the library "
+DESCRIPTION = ("The drake-vs command line: a thin front end over the library "
                "(docs/command-line.md).")
+ESTIMATOR_HELP = ("pose estimator: auto (the law's default: drake-vs laws), "
+                  + ", ".join(estimator_names())
+                  + ", an installed estimator, or package.module:Name")
 
 
 def _version() -> str:
@@ -32,37 +36,40 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"drake-vs: error: {message}\n")
 
 
+def _command(commands, name: str, summary: str) -> argparse.ArgumentParser:
+    """A command whose own ``--help`` opens with the line the command list shows."""
+    return commands.add_parser(name, help=summary,
+                               description=summary[0].upper() + summary[1:] + ".")
+
+
 def parser() -> argparse.ArgumentParser:
     """The ``drake-vs`` argument parser (its help texts are docs/command-line.md)."""
     parser = _Parser(prog="drake-vs", description=DESCRIPTION)
     parser.add_argument("--version", action="version", version=_version())
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    run_parser = commands.add_parser("run", help="run one law on one task, print the metrics")
+    run_parser = _command(commands, "run", "run one law on one task, print the metrics")
     run_parser.add_argument("--method", required=True, help=f"one of: {', '.join(METHODS)}, "
                             "an installed law (drake-vs laws), or package.module:Name")
     run_parser.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
     run_parser.add_argument("--amount", required=True, type=float,
                             help="the task's amount, degrees or metres (docs/tasks.md)")
-    run_parser.add_argument("--estimator", default=None,
-                            help="pose estimator: auto (the law's default: drake-vs laws), "
-                            "true, fiore, homography, none, an installed estimator, or "
-                            "package.module:Name")
+    run_parser.add_argument("--estimator", default=None, help=ESTIMATOR_HELP)
     run_parser.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
     run_parser.add_argument("--set", dest="overrides", action="append", default=[],
                             metavar="YAML", help="YAML text of Scenario fields, e.g. "
                             "'{gain: 2.0}'; applied after --config, in order")
     run_parser.add_argument("--json", action="store_true", help="print one JSON object")
 
-    diagrams = commands.add_parser("diagrams", help="render each method's diagram to SVG")
+    diagrams = _command(commands, "diagrams", "render each method's diagram to SVG")
     diagrams.add_argument("--out", type=Path, default=Path("diagrams"),
                           help="folder for <method>.svg (default: ./diagrams)")
     diagrams.add_argument("--check", action="store_true",
                           help="write nothing; exit 1 if any SVG is missing or out of date")
 
-    reproduce = commands.add_parser(
-        "reproduce", help="every law on every task: the table, the paper's figures, REPORT.md")
-    experiment = commands.add_parser("experiment", help="one of the paper's figures")
+    reproduce = _command(commands, "reproduce",
+                         "every law on every task: the table, the paper's figures, REPORT.md")
+    experiment = _command(commands, "experiment", "one of the paper's figures")
     experiment.add_argument("name", help="one of: " + ", ".join(EXPERIMENTS))
     for sub in (reproduce, experiment):
         sub.add_argument("--config", type=Path, help="a YAML file of Study fields")
@@ -73,13 +80,14 @@ def parser() -> argparse.ArgumentParser:
         sub.add_argument("--workers", type=int, default=None,
                          help="worker processes (default: the study's, 0 = one per core)")
 
-    plot = commands.add_parser("plot", help="the plots of one run, as PNG and SVG")
-    replay = commands.add_parser("replay", help="a 3-D replay of runs as one HTML file")
+    plot = _command(commands, "plot", "the plots of one run, as PNG and SVG")
+    replay = _command(commands, "replay", "a 3-D replay of runs as one HTML file")
     for sub, method_help in ((plot, "the law"), (replay, "the law(s): repeat, or a comma "
                                                         "list, to show several side by side")):
         sub.add_argument("--method", required=True, action="append", help=method_help)
         sub.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
         sub.add_argument("--amount", required=True, type=float, help="the task's amount")
+        sub.add_argument("--estimator", default=None, help=ESTIMATOR_HELP)
         sub.add_argument("--config", type=Path, help="a YAML file of Scenario fields")
         sub.add_argument("--set", dest="overrides", action="append", default=[],
                          metavar="YAML", help="YAML text of Scenario fields")
@@ -90,9 +98,9 @@ def parser() -> argparse.ArgumentParser:
                       help="folder for the figures (default: ./plots)")
     replay.add_argument("--html", type=Path, required=True, help="the HTML file to write")
 
-    study = commands.add_parser(
-        "study", help="any study by name; without one, the convergence-domain, robustness "
-        "and rendered-camera studies that --config names, on Dask")
+    study = _command(commands, "study", "any study by name; without one, the "
+                     "convergence-domain, robustness and rendered-camera studies that "
+                     "--config names, on Dask")
     study.add_argument("name", nargs="?", default=None,
                        help="one of: " + ", ".join(STUDY_NAMES) + " (default: those --config "
                        "names)")
@@ -108,12 +116,11 @@ def parser() -> argparse.ArgumentParser:
     study.add_argument("--out", type=Path, default=Path("results"),
                        help="results folder (default: ./results)")
 
-    commands.add_parser("laws", help="every law, built-in and installed, with its inputs "
-                        "and estimators; and every estimator")
+    _command(commands, "laws", "every law, built-in and installed, with its inputs and "
+             "estimators; and every estimator")
 
-    showcase = commands.add_parser(
-        "showcase", help="both laws on every task, as a table, and the diagrams"
-    )
+    showcase = _command(commands, "showcase",
+                        "every law on every task at one amount, as a table, and the diagrams")
     showcase.add_argument("--out", type=Path, default=Path("diagrams"),
                           help="folder for the diagram SVGs (default: ./diagrams)")
     return parser

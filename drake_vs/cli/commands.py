@@ -9,7 +9,7 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
 from drake_vs.studies.study_names import POOL_STUDIES, STUDY_NAMES
@@ -189,7 +189,7 @@ def experiment_command(args: argparse.Namespace) -> int:
     """``drake-vs experiment``: one of the paper's figures."""
     if args.name not in EXPERIMENTS:
         raise ConfigError(f"unknown experiment {args.name!r}; choose one of: "
-                          + ", ".join(EXPERIMENTS))
+                          + ", ".join(EXPERIMENTS) + did_you_mean(args.name, EXPERIMENTS))
     from drake_vs.api import experiment
 
     _check_out(args.out)
@@ -202,7 +202,7 @@ def study_command(args: argparse.Namespace) -> int:
     """``drake-vs study [NAME]``: any study by name, or the Dask studies a file names."""
     if args.name is not None and args.name not in STUDY_NAMES:
         raise ConfigError(f"unknown study {args.name!r}; choose one of: "
-                          + ", ".join(STUDY_NAMES))
+                          + ", ".join(STUDY_NAMES) + did_you_mean(args.name, STUDY_NAMES))
     from drake_vs.api import run_studies, run_study
 
     _check_out(args.out)

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
     from pydrake.math import RigidTransform
@@ -67,7 +67,8 @@ TASKS: dict[str, TaskSpec] = {
 def check_task(task: str, amount: float) -> TaskSpec:
     """Return the task's spec, or raise ConfigError naming what is wrong."""
     if task not in TASKS:
-        raise ConfigError(f"unknown task {task!r}; choose one of: {', '.join(TASKS)}")
+        raise ConfigError(f"unknown task {task!r}; choose one of: {', '.join(TASKS)}"
+                          + did_you_mean(task, TASKS))
     spec = TASKS[task]
     if not math.isfinite(amount):
         raise ConfigError(f"amount must be finite, got {amount}")

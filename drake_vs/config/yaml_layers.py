@@ -9,7 +9,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_dump, yaml_load_data, yaml_load_typed
 
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 
 # Fields that were renamed: old spelling → new. Either way in, the error names the new one.
 RENAMED_FIELDS = {"initial_pose_D": "X_DC_initial"}
@@ -33,8 +33,10 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             line, naming ``what``).
     """
     result = defaults
+    layer = what  # the layer being read, for a YAML error's line and column
     try:
         if filename is not None:
+            layer = f"the {what} file {filename}"
             if not Path(filename).exists():
                 raise ConfigError(f"no such {what} file: {filename}")
             if not Path(filename).is_file():
@@ -43,6 +45,7 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
                               f"the {what} file {filename}")
             loaded = yaml_load_typed(schema=schema, filename=str(filename), defaults=result)
             result = with_paths_from(loaded, result, Path(filename).parent)
+        layer = what
         for text in texts:
             if text.strip():  # an empty text changes nothing
                 check_unique_keys(text, what)
@@ -57,6 +60,14 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
             raise renamed from None
         if isinstance(error, UnicodeDecodeError):
             raise ConfigError(f"the {what} file {filename} is not UTF-8 text") from None
+        if isinstance(error, yaml.MarkedYAMLError) and error.problem_mark is not None:
+            mark = error.problem_mark
+            raise ConfigError(f"{layer}: not valid YAML at line {mark.line + 1}, column "
+                              f"{mark.column + 1}: {error.problem}") from None
+        unknown = _unknown_field(schema, filename, texts) if "unknown to the schema" in \
+            first_line else None
+        if unknown is not None:
+            raise ConfigError(f"{what}: {unknown}") from None
         if isinstance(error, AssertionError):  # pydrake's: a value where fields belong
             first_line = f"expected a mapping of fields, got {first_line}"
         field = _failing_field(schema, result, filename, texts)
@@ -116,6 +127,54 @@ def with_paths_from(loaded, before, folder: Path):
                 value, old if dc.is_dataclass(old) else None, folder)) is not value:
             changed[field.name] = new
     return dc.replace(loaded, **changed) if changed else loaded
+
+
+def _layers(filename, texts) -> list:
+    """Each layer's YAML data, the file's first."""
+    return [yaml_load_data(data=text) for text in (
+        [Path(filename).read_text(encoding="utf-8")] if filename is not None else []
+    ) + [text for text in texts if text.strip()]]
+
+
+def _dataclass_of(hint) -> type | None:
+    """The dataclass a field's type holds: itself, in an Optional, or a list's items."""
+    for candidate in (hint, *typing.get_args(hint)):
+        if dc.is_dataclass(candidate):
+            return candidate
+        for inner in typing.get_args(candidate):
+            if dc.is_dataclass(inner):
+                return inner
+    return None
+
+
+def _unknown_in(schema, data, prefix: str) -> str | None:
+    """"unknown field a.b; did you mean …? valid fields of a: …" for the first key of
+    ``data`` that ``schema`` (or a nested dataclass) does not have, or None."""
+    if isinstance(data, list):
+        return next((found for i, item in enumerate(data)
+                     if (found := _unknown_in(schema, item, f"{prefix[:-1]}[{i}].")) is not None),
+                    None)
+    if not isinstance(data, dict) or not dc.is_dataclass(schema):
+        return None
+    hints = typing.get_type_hints(schema)
+    names = [field.name for field in dc.fields(schema) if field.init]
+    for key, value in data.items():
+        if key not in names:
+            where = f"of {prefix[:-1]}" if prefix else "of the schema"
+            return (f"unknown field {prefix}{key}; valid fields {where}: {', '.join(names)}"
+                    + did_you_mean(key, names))
+        nested = _dataclass_of(hints.get(key))
+        if nested is not None and (found := _unknown_in(nested, value, f"{prefix}{key}.")):
+            return found
+    return None
+
+
+def _unknown_field(schema, filename, texts) -> str | None:
+    try:
+        return next((found for data in _layers(filename, texts)
+                     if (found := _unknown_in(schema, data, "")) is not None), None)
+    except Exception:
+        return None
 
 
 def _failing_field(schema, defaults, filename, texts) -> str | None:

@@ -2,6 +2,7 @@
 
 from drake_vs import registry
 from drake_vs.config.camera import Target
+from drake_vs.errors import did_you_mean
 from drake_vs.estimation.fiore import FiorePoseEstimator, fiore_pose
 from drake_vs.estimation.homography import (
     HomographyDecomposition,
@@ -22,7 +23,7 @@ def check_target_for(estimator: str, target: Target) -> None:
     (its ``EstimatorInfo.check_target``)."""
     if estimator not in ESTIMATORS:
         raise ValueError(f"unknown estimator {estimator!r}; choose one of: "
-                         + ", ".join(ESTIMATORS))
+                         + ", ".join(ESTIMATORS) + did_you_mean(estimator, ESTIMATORS))
     if estimator != registry.NO_ESTIMATOR:
         check = registry.estimator_info(estimator).check_target
         if check is not None:

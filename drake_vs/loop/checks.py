@@ -8,7 +8,7 @@ the target and goal, the arm's model and reach) is checked where the loop is bui
 
 from drake_vs.config.fields import check_fields, fixed_pose
 from drake_vs.config.scenario import Scenario
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.estimation import check_target_for
 from drake_vs.loop import plugins
 from drake_vs.loop.methods import METHODS, check_methods, estimators_of, resolved_estimator
@@ -39,7 +39,8 @@ def check_estimator(scenario: Scenario) -> None:
         allowed = estimators_of(scenario.method, {}) or ("none",)
         if scenario.estimator != "auto" and scenario.estimator not in allowed:
             raise ConfigError(f"estimator {scenario.estimator!r} does not serve "
-                              f"{scenario.method}; choose one of: auto, {', '.join(allowed)}")
+                              f"{scenario.method}; choose one of: auto, {', '.join(allowed)}"
+                              + did_you_mean(scenario.estimator, allowed))
     estimator = resolved_estimator(scenario)
     try:
         check_target_for(estimator, scenario.target)

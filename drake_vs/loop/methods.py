@@ -8,7 +8,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from drake_vs import registry
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.loop import plugins
 
 if TYPE_CHECKING:  # pydrake is imported where it is used: drake-vs --help starts without it
@@ -84,8 +84,10 @@ def check_methods(names) -> None:
         if name in METHODS:
             continue
         if not plugins.is_external(name, plugins.LAW_GROUP):
+            known = law_names()
             raise ConfigError(f"unknown method {name!r}; choose one of: "
-                              + ", ".join(law_names()) + ", or package.module:Name")
+                              + ", ".join(known) + ", or package.module:Name"
+                              + did_you_mean(name, known))
         plugins.load(name, plugins.LAW_GROUP)
 
 

@@ -18,7 +18,7 @@ import numpy as np
 from drake_vs.config.fields import check_fields
 from drake_vs.config.scenario import Scenario, layer_yaml
 from drake_vs.config.tasks import TASKS, check_task
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.loop.methods import METHODS
 from drake_vs.studies.arm import ArmStudy
 from drake_vs.studies.executors import Executor, ProcessPool, run_specs
@@ -86,7 +86,8 @@ class Study:
                    self.max_runs, "max_runs")
         if self.trajectory_task not in TASKS:
             raise ConfigError(f"trajectory_task: unknown task {self.trajectory_task!r}; "
-                              "choose one of: " + ", ".join(TASKS))
+                              "choose one of: " + ", ".join(TASKS)
+                              + did_you_mean(self.trajectory_task, TASKS))
         try:
             check_task(self.trajectory_task, float(self.trajectory_amount))
         except ValueError as error:

@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.studies.arm import ArmResults, run_arm_study
 from drake_vs.studies.benchmark import Study, StudyResults, execute, load_study
 from drake_vs.studies.domain import DomainStudy, run_domain_study
@@ -149,7 +149,8 @@ def study_kind(name: str) -> StudyKind:
         ConfigError: for an unknown name, naming the valid ones.
     """
     if name not in STUDY_KINDS:
-        raise ConfigError(f"unknown study {name!r}; choose one of: {', '.join(STUDY_KINDS)}")
+        raise ConfigError(f"unknown study {name!r}; choose one of: {', '.join(STUDY_KINDS)}"
+                          + did_you_mean(name, STUDY_KINDS))
     return STUDY_KINDS[name]
 
 

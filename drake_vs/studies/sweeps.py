@@ -10,7 +10,7 @@ from typing import Protocol
 from drake_vs.config.fields import check_fields
 from drake_vs.config.scenario import Scenario, scenario_with
 from drake_vs.config.tasks import TASKS, check_task
-from drake_vs.errors import ConfigError
+from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.loop.checks import check_scenario as check_scenario_runs
 from drake_vs.loop.methods import check_methods
 
@@ -33,7 +33,7 @@ class TaskSweep:
         check_fields(self, prefix)
         if self.task not in TASKS:
             raise ConfigError(f"{prefix}task: unknown task {self.task!r}; choose one of: "
-                              + ", ".join(TASKS))
+                              + ", ".join(TASKS) + did_you_mean(self.task, TASKS))
         if self.amounts is not None and not len(self.amounts):
             raise ConfigError(f"{prefix}amounts: {self.task} has no amounts (null for its "
                               "default sweep)")
