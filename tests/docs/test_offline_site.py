@@ -63,7 +63,7 @@ def _small_site(folder: Path) -> Path:
 def site(tmp_path_factory) -> Path:
     named = os.environ.get("DRAKE_VS_BUILT_DOCS")
     if named:
-        return Path(named)
+        return Path(named).resolve()
     return BUILT if _current(BUILT) else _small_site(tmp_path_factory.mktemp("docs"))
 
 
