@@ -15,8 +15,10 @@ from drake_vs.presentation.style import law_label, save_figure
 from drake_vs.simulation import metrics
 from drake_vs.simulation.simulate import RunResult
 
-TWIST_LABELS = ["v_x (m/s)", "v_y (m/s)", "v_z (m/s)", "ω_x (rad/s)", "ω_y (rad/s)",
-                "ω_z (rad/s)"]
+TWIST_LABELS = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
+# Below this ratio of its largest to smallest value a positive curve is drawn on a linear
+# axis: a log axis over less than a decade shows one tick, 10⁰, everywhere.
+LOG_SPAN = 10.0
 
 
 def _title(result: RunResult) -> str:
@@ -30,9 +32,10 @@ def feature_tracks(result: RunResult, axis=None):
     uv = result.image_points.reshape(len(result.t), -1, 2)
     for i in range(uv.shape[1]):
         axis.plot(uv[:, i, 0], uv[:, i, 1], linewidth=1.0, label=f"point {i}")
-    axis.plot(uv[0, :, 0], uv[0, :, 1], "ko", markersize=4, label="start")
+    (start,) = axis.plot(uv[0, :, 0], uv[0, :, 1], "ko", markersize=4, label="start")
     goal = result.s_star.reshape(-1, 2)
-    axis.plot(goal[:, 0], goal[:, 1], "k*", markersize=7, label="goal")
+    (goal_marks,) = axis.plot(goal[:, 0], goal[:, 1], "k*", markersize=7, label="goal")
+    axis.legend(handles=[start, goal_marks], fontsize=6, loc="best")
     width, height = result.scenario.camera.image_size_px
     axis.add_patch(plt.Rectangle((0, 0), width, height, fill=False, color="black"))
     u, v = uv[..., 0], uv[..., 1]
@@ -45,39 +48,54 @@ def feature_tracks(result: RunResult, axis=None):
     return figure
 
 
-def twist(result: RunResult, axis=None):
-    """The commanded camera twist V_C against time."""
-    figure, axis = _figure(axis)
+def twist(result: RunResult, axes=None):
+    """The commanded camera twist V_C against time: its linear part (m/s) above its angular
+    part (rad/s), each on its own axis."""
+    if axes is None:
+        figure, axes = plt.subplots(2, 1, figsize=(5, 5), layout="constrained", sharex=True)
+    else:
+        figure = axes[0].figure
     for k, label in enumerate(TWIST_LABELS):
-        axis.plot(result.t, result.V_C[:, k], label=label)
-    axis.set_xlabel("t (s)")
-    axis.set_title("camera twist V_C", fontsize=9)
-    axis.legend(fontsize=6)
+        axes[k // 3].plot(result.t, result.V_C[:, k], label=label)
+    axes[0].set_ylabel("v (m/s)")
+    axes[1].set_ylabel("ω (rad/s)")
+    axes[1].set_xlabel("t (s)")
+    for axis in axes:
+        axis.legend(fontsize=6)
+    axes[0].set_title("camera twist V_C", fontsize=9)
     return figure
 
 
 def camera_pose(result: RunResult, axes=None):
-    """The camera position p_WC and the rotation θu(R_DC) from the goal, against time."""
+    """The camera's pose relative to the goal against time: its position p_DC in the goal
+    frame D (m) and its rotation θu(R_DC) (deg); both reach zero at the goal."""
     if axes is None:
         figure, axes = plt.subplots(2, 1, figsize=(5, 5), layout="constrained", sharex=True)
     else:
         figure = axes[0].figure
     for k, name in enumerate("xyz"):
-        axes[0].plot(result.t, result.p_WC[:, k], label=f"p_WC {name} (m)")
+        axes[0].plot(result.t, position_from_goal(result)[:, k], label=f"p_DC {name}")
     theta_u = rotation_from_goal(result)
     for k, name in enumerate("xyz"):
-        axes[1].plot(result.t, np.degrees(theta_u[:, k]), label=f"θu {name} (deg)")
+        axes[1].plot(result.t, np.degrees(theta_u[:, k]), label=f"θu {name}")
+    axes[0].set_ylabel("p_DC (m)")
+    axes[1].set_ylabel("θu(R_DC) (deg)")
     axes[1].set_xlabel("t (s)")
     for axis in axes:
         axis.legend(fontsize=6)
-    axes[0].set_title("camera position and rotation from the goal", fontsize=9)
+    axes[0].set_title("camera pose relative to the goal", fontsize=9)
     return figure
+
+
+def position_from_goal(result: RunResult) -> np.ndarray:
+    """p_DC(t) (n×3, m): the camera's position in the goal frame D."""
+    X_WD = X_WO @ result.scenario.goal_pose()
+    return (result.p_WC - X_WD.translation()) @ X_WD.rotation().matrix()
 
 
 def rotation_from_goal(result: RunResult) -> np.ndarray:
     """θu(R_DC(t)) (n×3, rad): the camera's rotation relative to the goal."""
     from drake_vs.geometry import theta_u
-    from drake_vs.plant.world import X_WO
 
     R_WD = (X_WO @ result.scenario.goal_pose()).rotation().matrix()
     return np.array([theta_u(R_WD.T @ R) for R in rotations_from_quaternions(result.q_WC)])
@@ -91,7 +109,7 @@ def pixel_error(result: RunResult, axis=None):
     axis.axhline(result.scenario.convergence_px, color="gray", linestyle="--",
                  label="convergence threshold")
     axis.set_xlabel("t (s)")
-    axis.set_ylabel("px")
+    axis.set_ylabel("mean pixel error (px)")
     axis.set_title("mean pixel error", fontsize=9)
     axis.legend(fontsize=6)
     return figure
@@ -135,7 +153,10 @@ def condition_number(result: RunResult, axis=None):
                   ha="center", va="center", transform=axis.transAxes)
     else:
         axis.plot(result.t, values, label="condition number")
-        axis.set_yscale("log")
+        finite = values[np.isfinite(values)]
+        if finite.size and finite.min() > 0 and finite.max() / finite.min() >= LOG_SPAN:
+            axis.set_yscale("log")
+        axis.set_ylabel("cond(L)")
         axis.legend(fontsize=6)
     axis.set_xlabel("t (s)")
     axis.set_title("interaction matrix conditioning", fontsize=9)
@@ -147,7 +168,8 @@ def overview(result: RunResult):
     figure = plt.figure(figsize=(14, 8), layout="constrained")
     grid = figure.add_gridspec(2, 4)
     feature_tracks(result, figure.add_subplot(grid[:, 0:2]))
-    twist(result, figure.add_subplot(grid[0, 2]))
+    twist_grid = grid[0, 2].subgridspec(2, 1)
+    twist(result, [figure.add_subplot(twist_grid[0]), figure.add_subplot(twist_grid[1])])
     pixel_error(result, figure.add_subplot(grid[0, 3]))
     pose_grid = grid[1, 2].subgridspec(2, 1)
     camera_pose(result, [figure.add_subplot(pose_grid[0]), figure.add_subplot(pose_grid[1])])

@@ -31,13 +31,21 @@ def test_feature_tracks_are_the_logged_image_points(result):
 
 
 def test_twist_pose_and_error_are_the_logs(result):
-    lines = plots.twist(result).axes[0].get_lines()
+    linear, angular = plots.twist(result).axes
+    lines = linear.get_lines() + angular.get_lines()
     for k in range(6):
         np.testing.assert_array_equal(lines[k].get_xdata(), result.t)
         np.testing.assert_array_equal(lines[k].get_ydata(), result.V_C[:, k])
+    assert (linear.get_ylabel(), angular.get_ylabel()) == ("v (m/s)", "ω (rad/s)")
     position, rotation = plots.camera_pose(result).axes
+    # p_DC: the camera in the goal frame, by Drake's transforms (zero at the goal).
+    X_DW = result.scenario.goal_pose().inverse()
+    p_DC = np.array([X_DW.multiply(p) for p in result.p_WC])
     for k in range(3):
-        np.testing.assert_array_equal(position.get_lines()[k].get_ydata(), result.p_WC[:, k])
+        np.testing.assert_allclose(position.get_lines()[k].get_ydata(), p_DC[:, k],
+                                   atol=1e-12)
+    assert np.linalg.norm(p_DC[-1]) < 0.05 * np.linalg.norm(p_DC[0])  # it ends near the goal
+    assert "relative to the goal" in position.get_title()
     # θu of R_DC by Drake's angle–axis (the goal is aligned with W in the standard set-up).
     expected = np.array([(lambda a: a.angle() * a.axis())(RotationMatrix(R).ToAngleAxis())
                          for R in result.R_WC])
