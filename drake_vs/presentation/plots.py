@@ -115,6 +115,48 @@ def pixel_error(result: RunResult, axis=None):
     return figure
 
 
+def feature_errors(result: RunResult, axis=None):
+    """Each feature's pixel error ‖s_i − s_i*‖ against time (ViSP's vpPlot of the error,
+    Corke's plot_error), on a log scale, with the convergence threshold."""
+    figure, axis = _figure(axis)
+    errors = metrics.pixel_errors(result.image_points, result.s_star)
+    for i in range(errors.shape[1]):
+        axis.semilogy(result.t, errors[:, i], linewidth=1.0, label=f"point {i}")
+    axis.axhline(result.scenario.convergence_px, color="gray", linestyle="--",
+                 label="convergence threshold")
+    axis.set_xlabel("t (s)")
+    axis.set_ylabel("pixel error (px)")
+    axis.set_title("each feature's error", fontsize=9)
+    axis.legend(fontsize=6, ncol=2)
+    return figure
+
+
+def point_depths(result: RunResult) -> np.ndarray:
+    """Z_i(t) (n×N, m): each target point's depth in the camera frame."""
+    R_WC = rotations_from_quaternions(result.q_WC)
+    p_WP = X_WO.multiply(result.scenario.target.p_OP.T).T
+    return points_in_cameras(R_WC, result.p_WC, p_WP)[..., 2]
+
+
+def depths(result: RunResult, axis=None):
+    """Each target point's depth Z_i in the camera frame against time (Corke's plot_z), with
+    the goal's depths dashed."""
+    figure, axis = _figure(axis)
+    Z = point_depths(result)
+    X_WD = X_WO @ result.scenario.goal_pose()
+    p_WP = X_WO.multiply(result.scenario.target.p_OP.T).T
+    Z_goal = ((p_WP - X_WD.translation()) @ X_WD.rotation().matrix())[:, 2]
+    for i in range(Z.shape[1]):
+        (line,) = axis.plot(result.t, Z[:, i], linewidth=1.0, label=f"point {i}")
+        axis.axhline(Z_goal[i], color=line.get_color(), linestyle="--", linewidth=0.6)
+    axis.axhline(0.0, color="black", linewidth=0.6)  # the camera's plane
+    axis.set_xlabel("t (s)")
+    axis.set_ylabel("depth Z (m)")
+    axis.set_title("depths of the points (goal dashed)", fontsize=9)
+    axis.legend(fontsize=6, ncol=2)
+    return figure
+
+
 def interaction_condition(result: RunResult) -> np.ndarray | None:
     """The condition number of the law's interaction matrix at each logged step (true
     depths), or None for a law that declares none (PBVS; a law from outside the package
@@ -180,6 +222,7 @@ def overview(result: RunResult):
 
 PLOTS = {"overview": overview, "feature_tracks": feature_tracks, "twist": twist,
          "camera_pose": camera_pose, "pixel_error": pixel_error,
+         "feature_errors": feature_errors, "depths": depths,
          "condition_number": condition_number}
 
 

@@ -7,7 +7,7 @@ import xml.etree.ElementTree as ET
 import matplotlib.image
 import numpy as np
 import pytest
-from pydrake.math import RotationMatrix
+from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs import run_task
 from drake_vs.presentation import plots
@@ -132,3 +132,25 @@ def test_too_many_views_are_refused_before_simulating(capsys, tmp_path):
         f"drake-vs: error: --view-times: {MAX_VIEWS + 1} times, more than the {MAX_VIEWS} "
         "views one figure shows; choose fewer"]
     assert not list(tmp_path.iterdir())
+
+
+def test_each_feature_error_and_each_depth_are_the_logs(result):
+    axis = plots.feature_errors(result).axes[0]
+    uv = result.image_points.reshape(len(result.t), -1, 2)
+    goal = result.s_star.reshape(-1, 2)
+    for i in range(uv.shape[1]):
+        np.testing.assert_allclose(axis.get_lines()[i].get_ydata(),
+                                   np.hypot(*(uv[:, i] - goal[i]).T), rtol=1e-12)
+    assert axis.get_yscale() == "log"
+    axis = plots.depths(result).axes[0]
+    points = np.array(result.scenario.target.points_O)
+    X_OD = result.scenario.goal_pose()
+    for k in (0, len(result.t) // 2, len(result.t) - 1):  # Z of p_CP, by Drake's transforms
+        X_CW = RigidTransform(RotationMatrix(result.R_WC[k]), result.p_WC[k]).inverse()
+        lines = [line for line in axis.get_lines() if len(line.get_ydata()) == len(result.t)]
+        for i, p_OP in enumerate(points):
+            assert lines[i].get_ydata()[k] == pytest.approx(X_CW.multiply(p_OP)[2], abs=1e-12)
+    goal_depths = sorted({round(float(line.get_ydata()[0]), 12) for line in axis.get_lines()
+                          if line.get_linestyle() == "--"})
+    expected = sorted({round(float(X_OD.inverse().multiply(p)[2]), 12) for p in points})
+    assert goal_depths == expected
