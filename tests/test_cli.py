@@ -118,3 +118,19 @@ def test_diagrams_into_a_folder_that_cannot_be_written(tmp_path):
     result = drake_vs("diagrams", "--out", str(blocker / "sub"))
     assert result.returncode == 2
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_bash_completes_commands_and_options():
+    """``source <(drake-vs --print-completion bash)``: the script shtab writes from the
+    parser completes a command and a command's option."""
+    script = drake_vs("--print-completion", "bash")
+    assert script.returncode == 0, script.stderr
+    asked = subprocess.run(
+        ["bash", "-c", 'source /dev/stdin; '
+         'COMP_WORDS=(drake-vs rep); COMP_CWORD=1; _shtab_drake_vs; echo "${COMPREPLY[*]}"; '
+         'COMP_WORDS=(drake-vs run --ta); COMP_CWORD=2; _shtab_drake_vs; '
+         'echo "${COMPREPLY[*]}"'],
+        input=script.stdout, capture_output=True, text=True, timeout=600, check=False)
+    assert asked.stdout.splitlines() == ["reproduce replay", "--task"], asked.stderr
+    zsh = drake_vs("--print-completion", "zsh")
+    assert zsh.returncode == 0 and "#compdef drake-vs" in zsh.stdout

@@ -9,6 +9,8 @@ import math
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+import shtab
+
 from drake_vs.config.tasks import TASKS
 from drake_vs.loop.methods import METHODS
 from drake_vs.presentation.experiments import EXPERIMENTS
@@ -46,6 +48,10 @@ def parser() -> argparse.ArgumentParser:
     """The ``drake-vs`` argument parser (its help texts are docs/command-line.md)."""
     parser = _Parser(prog="drake-vs", description=DESCRIPTION)
     parser.add_argument("--version", action="version", version=_version())
+    # The shell completion script of every command and option, by shtab.
+    shtab.add_argument_to(parser, ["--print-completion"],
+                          help="print a completion script for the shell: bash, zsh or tcsh "
+                          "(e.g. source <(drake-vs --print-completion bash))")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run_parser = _command(commands, "run", "run one law on one task, print the metrics")
