@@ -134,3 +134,33 @@ def test_bash_completes_commands_and_options():
     assert asked.stdout.splitlines() == ["reproduce replay", "--task"], asked.stderr
     zsh = drake_vs("--print-completion", "zsh")
     assert zsh.returncode == 0 and "#compdef drake-vs" in zsh.stdout
+
+
+def test_a_run_tells_its_progress_the_simulated_time_of_every_step():
+    from drake_vs.config.scenario import scenario_with
+    from drake_vs.simulation.simulate import run
+
+    times: list[float] = []
+    result = run(scenario=scenario_with(method="pbvs", task="optical-axis-rotation",
+                                        amount=90.0), progress=times.append)
+    assert times == sorted(times) and len(times) >= result.integrator_steps
+    assert times[-1] == pytest.approx(result.t[-1], abs=1e-12)
+
+
+def test_an_interrupted_plot_leaves_no_empty_folder(tmp_path, monkeypatch):
+    from drake_vs.cli import arguments, commands
+
+    def interrupted(scenario):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(commands, "_simulated", interrupted)
+    out = tmp_path / "plots"
+    args = arguments.parser().parse_args(["plot", "--method", "pbvs", "--task",
+                                          "y-axis-rotation", "--amount", "20", "--out", str(out)])
+    with pytest.raises(KeyboardInterrupt):
+        commands.plot_command(args)
+    assert not out.exists()
+    out.mkdir()  # a folder that was there before stays
+    with pytest.raises(KeyboardInterrupt):
+        commands.plot_command(args)
+    assert out.is_dir()

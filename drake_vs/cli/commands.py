@@ -42,6 +42,20 @@ def _check_out(path) -> None:
     check_not_in_a_cache(path)
 
 
+def _simulated(scenario: Scenario) -> RunResult:
+    """One run, with a bar of its simulated time on a terminal (none when stderr is not one:
+    tqdm's own test)."""
+    from tqdm import tqdm
+
+    from drake_vs.simulation.simulate import run
+
+    with tqdm(total=scenario.horizon_s, desc=f"{scenario.method}, simulated", unit="s",
+              bar_format="{desc}: {n:.2f}/{total:g} s |{bar}| {elapsed}", leave=False,
+              disable=None, dynamic_ncols=True) as bar:
+        return run(scenario=scenario,
+                   progress=lambda time_s: bar.update(max(0.0, time_s - bar.n)))
+
+
 def _methods(args: argparse.Namespace) -> list[str]:
     return [name for entry in args.method for name in entry.split(",") if name]
 
@@ -50,7 +64,6 @@ def plot_command(args: argparse.Namespace) -> int:
     """``drake-vs plot``: one run's plots, as PNG and SVG."""
     from drake_vs.presentation.camera_views import check_view_times
     from drake_vs.presentation.plots import write_plots
-    from drake_vs.simulation.simulate import run
 
     methods = _methods(args)
     if len(methods) != 1:
@@ -60,8 +73,14 @@ def plot_command(args: argparse.Namespace) -> int:
     _check_out(args.out)
     if args.out.exists() and not args.out.is_dir():
         raise ConfigError(f"--out {args.out} is not a folder")
+    made = not args.out.exists()
     args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
-    result = run(scenario=scenario)
+    try:
+        result = _simulated(scenario)
+    except BaseException:  # an error or Ctrl-C: no empty folder left behind
+        if made and not any(args.out.iterdir()):
+            args.out.rmdir()
+        raise
     for path in write_plots(result, args.out, view_times=args.view_times):
         print(path)
     return 0
@@ -71,7 +90,6 @@ def replay_command(args: argparse.Namespace) -> int:
     """``drake-vs replay``: a 3-D replay of runs as one HTML file."""
     from drake_vs.files import check_output_path
     from drake_vs.presentation.replay import write_replay
-    from drake_vs.simulation.simulate import run
 
     methods = _methods(args)
     if not methods:
@@ -79,7 +97,7 @@ def replay_command(args: argparse.Namespace) -> int:
     scenarios = [_scenario(args, method) for method in methods]
     check_output_path(args.html)  # fail before simulating
     _check_out(args.html.parent)
-    path = write_replay(args.html, [run(scenario=s) for s in scenarios])
+    path = write_replay(args.html, [_simulated(s) for s in scenarios])
     print(path)
     return 0
 
@@ -101,14 +119,12 @@ def _print_result(result: RunResult) -> None:
 
 def run_command(args: argparse.Namespace) -> int:
     """``drake-vs run``: one law on one task; prints the metrics."""
-    from drake_vs.simulation.simulate import run
-
     if args.json:  # stdout is one JSON object: what a law or estimator prints goes to stderr
         with contextlib.redirect_stdout(sys.stderr):
-            result = run(scenario=_scenario(args))
+            result = _simulated(_scenario(args))
         print(json.dumps(result.summary(), allow_nan=False))
         return 0
-    _print_result(run(scenario=_scenario(args)))
+    _print_result(_simulated(_scenario(args)))
     return 0
 
 

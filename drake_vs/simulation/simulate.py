@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 import dataclasses as dc
 import time
+from collections.abc import Callable
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
@@ -41,6 +42,10 @@ def loop_key(scenario: Scenario) -> str:
                                  X_DC_initial=None))
 
 
+# Told the simulated time, s, at each integrator step's end (e.g. a progress bar's update).
+Progress = Callable[[float], None]
+
+
 class ServoRunner:
     """A servo loop built once, with its Simulator, run from many starts.
 
@@ -67,17 +72,18 @@ class ServoRunner:
     def _in_its_thread(self, function):
         return in_render_thread(function) if self._rendered else function()
 
-    def run(self, scenario: Scenario) -> RunResult:
-        """Simulate ``scenario`` (the loop's, but for its start) and compute its metrics."""
+    def run(self, scenario: Scenario, progress: Progress | None = None) -> RunResult:
+        """Simulate ``scenario`` (the loop's, but for its start) and compute its metrics;
+        ``progress`` is called with the simulated time at each step's end."""
         if loop_key(scenario) != self._key:
             raise ValueError("this ServoRunner's loop was built for another scenario")
-        return self._run(scenario)
+        return self._run(scenario, progress)
 
-    def _run(self, scenario: Scenario) -> RunResult:
-        return self._in_its_thread(lambda: self._simulate(scenario))
+    def _run(self, scenario: Scenario, progress: Progress | None = None) -> RunResult:
+        return self._in_its_thread(lambda: self._simulate(scenario, progress))
 
     @np.errstate(over="ignore", invalid="ignore", divide="ignore")  # reasons, not warnings
-    def _simulate(self, scenario: Scenario) -> RunResult:
+    def _simulate(self, scenario: Scenario, progress: Progress | None) -> RunResult:
         wall_start = time.perf_counter()
         loop, simulator = self.loop, self.simulator
         start = loop.start_of(scenario)
@@ -90,7 +96,8 @@ class ServoRunner:
         # A fresh integrator: one that has run keeps its step-size history.
         ApplySimulatorConfig(self._simulator_config, simulator)
         termination = Termination(loop, scenario)
-        simulator.set_monitor(termination)
+        simulator.set_monitor(termination if progress is None
+                              else _reporting(termination, progress))
         with counting_ctrl_c():  # a law's own KeyboardInterrupt is its failure
             _advance(simulator, loop, start, termination, scenario)
         wall_time_s = time.perf_counter() - wall_start
@@ -117,8 +124,9 @@ def runner_for(scenario: Scenario) -> ServoRunner:
     return runner
 
 
-def run(*, scenario: Scenario) -> RunResult:
-    """Simulate one scenario to its termination and compute its metrics.
+def run(*, scenario: Scenario, progress: Progress | None = None) -> RunResult:
+    """Simulate one scenario to its termination and compute its metrics; ``progress``, if
+    given, is called with the simulated time (s) at the end of each integrator step.
 
     Raises:
         ConfigError: if the scenario is invalid, or no loop can be built for it (nothing is
@@ -130,7 +138,17 @@ def run(*, scenario: Scenario) -> RunResult:
     scenario = plain(scenario)  # numpy scalars as Python numbers
     plugins.check_current(scenario.method, plugins.LAW_GROUP)  # not edited since imported
     plugins.check_current(scenario.estimator, plugins.ESTIMATOR_GROUP)
-    return runner_for(scenario)._run(scenario)
+    return runner_for(scenario)._run(scenario, progress)
+
+
+def _reporting(termination: Termination, progress: Progress):
+    """The monitor: ``termination``'s, after telling ``progress`` the step's end time."""
+
+    def monitor(root_context) -> EventStatus:
+        progress(root_context.get_time())
+        return termination(root_context)
+
+    return monitor
 
 
 def _advance(simulator: Simulator, loop: ServoLoop, start: Start, termination: Termination,
