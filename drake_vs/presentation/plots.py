@@ -51,39 +51,35 @@ def feature_tracks(result: RunResult, axis=None):
 def twist(result: RunResult, axes=None):
     """The commanded camera twist V_C against time: its linear part (m/s) above its angular
     part (rad/s), each on its own axis."""
-    if axes is None:
-        figure, axes = plt.subplots(2, 1, figsize=(5, 5), layout="constrained", sharex=True)
-    else:
-        figure = axes[0].figure
-    for k, label in enumerate(TWIST_LABELS):
-        axes[k // 3].plot(result.t, result.V_C[:, k], label=label)
-    axes[0].set_ylabel("v (m/s)")
-    axes[1].set_ylabel("ω (rad/s)")
-    axes[1].set_xlabel("t (s)")
-    for axis in axes:
-        axis.legend(fontsize=6)
-    axes[0].set_title("camera twist V_C", fontsize=9)
-    return figure
+    return _stacked(result.t, [(result.V_C[:, :3], TWIST_LABELS[:3], "v (m/s)"),
+                               (result.V_C[:, 3:], TWIST_LABELS[3:], "ω (rad/s)")],
+                    "camera twist V_C", axes)
 
 
 def camera_pose(result: RunResult, axes=None):
     """The camera's pose relative to the goal against time: its position p_DC in the goal
     frame D (m) and its rotation θu(R_DC) (deg); both reach zero at the goal."""
+    return _stacked(result.t, [
+        (position_from_goal(result), [f"p_DC {name}" for name in "xyz"], "p_DC (m)"),
+        (np.degrees(rotation_from_goal(result)), [f"θu {name}" for name in "xyz"],
+         "θu(R_DC) (deg)")], "camera pose relative to the goal", axes)
+
+
+def _stacked(t: np.ndarray, panels: list, title: str, axes=None):
+    """Panels one above the other, sharing the time axis: each (values n×k, the k curves'
+    labels, its y label)."""
     if axes is None:
-        figure, axes = plt.subplots(2, 1, figsize=(5, 5), layout="constrained", sharex=True)
+        figure, axes = plt.subplots(len(panels), 1, figsize=(5, 5), layout="constrained",
+                                    sharex=True)
     else:
         figure = axes[0].figure
-    for k, name in enumerate("xyz"):
-        axes[0].plot(result.t, position_from_goal(result)[:, k], label=f"p_DC {name}")
-    theta_u = rotation_from_goal(result)
-    for k, name in enumerate("xyz"):
-        axes[1].plot(result.t, np.degrees(theta_u[:, k]), label=f"θu {name}")
-    axes[0].set_ylabel("p_DC (m)")
-    axes[1].set_ylabel("θu(R_DC) (deg)")
-    axes[1].set_xlabel("t (s)")
-    for axis in axes:
+    for axis, (values, labels, ylabel) in zip(axes, panels, strict=True):
+        for k, label in enumerate(labels):
+            axis.plot(t, values[:, k], label=label)
+        axis.set_ylabel(ylabel)
         axis.legend(fontsize=6)
-    axes[0].set_title("camera pose relative to the goal", fontsize=9)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title, fontsize=9)
     return figure
 
 
