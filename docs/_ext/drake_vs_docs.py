@@ -7,6 +7,9 @@ the code, written into docs/_generated/ at each build so that it cannot go stale
   (drake_vs.presentation.system_ports);
 - ``rooms.svg``: the package's rooms and the imports each may make, drawn from the table in
   docs/architecture.md (rooms_table);
+- ``benchmark/``: the default benchmark without its arm study, as ``drake-vs reproduce
+  --set '{arm: null}'`` writes it (its runs cached in ``benchmark/cache`` between builds),
+  whose figures the benchmark page shows;
 - ``laws/<method>.svg`` and ``laws/<method>-runs.md``: each law on every task at a
   representative amount (drake_vs.presentation.law_gallery).
 """
@@ -54,6 +57,13 @@ def write_rooms_figure() -> None:
     _write(GENERATED / "rooms.svg", drawn.stdout)
 
 
+def write_benchmark() -> None:
+    from drake_vs.api import reproduce
+    from drake_vs.studies.benchmark import load_study
+
+    reproduce(load_study(data="{arm: null}"), GENERATED / "benchmark")
+
+
 def write_law_galleries() -> None:
     import io
 
@@ -82,6 +92,7 @@ def generate(app) -> None:
     write_systems_table()
     write_rooms_figure()
     write_law_galleries()
+    write_benchmark()
     print(f"drake_vs_docs: generated docs/_generated in {time.perf_counter() - start:.1f} s")
 
 
