@@ -64,6 +64,14 @@ def run_study(name: str, config: Any, out: str | Path, *, client: Any = None) ->
     Raises:
         ConfigError: for an unknown study or an invalid configuration, before anything runs.
     """
+    _, tables, reported = _run_and_report(name, config, out, client)
+    return tables + reported
+
+
+def _run_and_report(name: str, config: Any, out: str | Path, client: Any = None
+                    ) -> tuple[Any, list[Path], list[Path]]:
+    """The study's results, the tables written and the report's paths (the study
+    interface's three steps)."""
     from drake_vs.presentation.reports import report_study
     from drake_vs.studies.kinds import Where, study_kind
 
@@ -71,7 +79,7 @@ def run_study(name: str, config: Any, out: str | Path, *, client: Any = None) ->
     folder = Path(out) / kind.subfolder if kind.subfolder else Path(out)
     results = kind.run(config, folder, Where(client=client))
     tables = [_write_table(folder, table) for table in kind.summarise(results)]
-    return tables + report_study(name, config, results, folder)
+    return results, tables, report_study(name, config, results, folder)
 
 
 def run_studies(study: StudyFile, out: str | Path, *, client: Any = None) -> list[Path]:
@@ -107,13 +115,7 @@ def reproduce(study: Study, results_dir: str | Path) -> Outputs:
     Raises:
         ConfigError: for an invalid study, before anything runs.
     """
-    from drake_vs.presentation.reports import report_study
-    from drake_vs.studies.kinds import Where, study_kind
-
-    kind, folder = study_kind("benchmark"), Path(results_dir)
-    outcome = kind.run(study, folder, Where())
-    tables = [_write_table(folder, table) for table in kind.summarise(outcome)]
-    report, *figures = report_study("benchmark", study, outcome, folder)
+    outcome, tables, (report, *figures) = _run_and_report("benchmark", study, results_dir)
     return Outputs(tables[0], report, figures, outcome.results,
                    tables[1] if len(tables) > 1 else None, outcome.arm)
 

@@ -144,7 +144,7 @@ def test_the_picture_draws_every_room_and_only_allowed_arrows():
     dot = rooms_dot(ROOMS)
     allowed = allowed_imports(ROOMS)
     arrows = [line.split('"')[1::2] for line in dot.splitlines() if "->" in line]
-    assert {name for r in ROOMS for name in [r.name]} <= set(dot.split('"')[1::2])
+    assert {r.name for r in ROOMS} <= set(dot.split('"')[1::2])
     for target, source in arrows:  # drawn lower -> upper, the arrow head at the lower
         assert target in allowed[source]
 

@@ -137,6 +137,11 @@ class Scenario:
         what needs a built system (the law's demands on the target and goal, the arm's
         model and reach) where the loop is built (``drake_vs.loop.diagram``)."""
         check_fields(self)
+        self.check_values()
+
+    def check_values(self) -> None:
+        """``validate`` after the fields' types are checked (``check_fields``): each part's
+        values, then the Scenario's own."""
         check_task(self.task, float(self.amount))
         self.camera.validate()
         self.target.validate()

@@ -181,15 +181,11 @@ def _failing_field(schema, defaults, filename, texts) -> str | None:
     """The dotted name of the first field whose value alone does not load (for the error
     message: Drake's and PyYAML's often name only the value), if one can be found."""
     try:
-        layers = ([Path(filename).read_text(encoding="utf-8")] if filename is not None
-                  else []) + list(texts)
-        for text in layers:
-            found = _first_bad_field(schema, defaults, yaml_load_data(data=text), "")
-            if found is not None:
-                return found
+        return next((found for data in _layers(filename, texts)
+                     if (found := _first_bad_field(schema, defaults, data, "")) is not None),
+                    None)
     except Exception:
         return None
-    return None
 
 
 def _first_bad_field(schema, defaults, data, prefix: str) -> str | None:

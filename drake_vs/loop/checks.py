@@ -17,9 +17,9 @@ from drake_vs.rendering.scene import check_rendered_goal
 
 def check_scenario(scenario: Scenario) -> None:
     """Raise ConfigError naming the first thing in ``scenario`` that cannot run."""
-    check_fields(scenario)
+    check_fields(scenario)  # the types first: the method's name must be a str
     check_methods([scenario.method])
-    scenario.validate()
+    scenario.check_values()
     if scenario.method not in METHODS:  # made once (and cached) to check its ports
         plugins.law_reads(scenario.method, scenario.law_arguments())
     check_estimator(scenario)

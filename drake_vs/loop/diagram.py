@@ -159,11 +159,11 @@ def check_buildable(scenario: Scenario) -> None:
     ``make_diagram`` makes, without building it)."""
     controller = make_controller(scenario)
     estimator = make_estimator(scenario, goal_image_px(scenario))[0]
-    plugins.check_estimate(scenario.method, resolved_estimator(scenario), controller,
-                           estimator)
+    estimator_name = resolved_estimator(scenario)
+    plugins.check_estimate(scenario.method, estimator_name, controller, estimator)
     given = loop_signals(len(scenario.target.points_O))
     if estimator is not None:
-        check_inputs(estimator, given, f"estimator {resolved_estimator(scenario)!r}")
+        check_inputs(estimator, given, f"estimator {estimator_name!r}")
         estimate = plugins.estimate_of(estimator)
         given[estimate] = describe(estimator.GetOutputPort(estimate))
     check_inputs(controller, given, f"law {scenario.method!r}")
@@ -222,14 +222,14 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     sources = dict(measurement.sources)
     image_points = sources["image_points"]
     estimator_system, estimator_input = make_estimator(scenario, s_star)
-    plugins.check_estimate(scenario.method, resolved_estimator(scenario), controller,
-                           estimator_system)
+    estimator_name = resolved_estimator(scenario)
+    plugins.check_estimate(scenario.method, estimator_name, controller, estimator_system)
     estimator = None
     if estimator_system is not None:
         estimator = builder.AddNamedSystem("pose_estimator", estimator_system)
         connect(builder, X_WC if estimator_input == "X_WC" else image_points,
                 estimator.GetInputPort(estimator_input),
-                f"estimator {resolved_estimator(scenario)!r}")
+                f"estimator {estimator_name!r}")
         given = plugins.estimate_of(estimator)
         sources[given] = estimator.GetOutputPort(given)
     # Each controller input is fed by name: X_CO or homography from the estimator,
@@ -259,7 +259,7 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder.ExportOutput(sources["depths"], "depths")
     builder.ExportOutput(V_C, "V_C")
     diagram = builder.Build()
-    diagram.set_name(f"servo_loop[{scenario.method}, {resolved_estimator(scenario)}"
+    diagram.set_name(f"servo_loop[{scenario.method}, {estimator_name}"
                      + ("]" if arm is None else f", arm {scenario.arm.mapping}]"))
     return ServoLoop(
         diagram=diagram,
