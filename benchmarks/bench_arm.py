@@ -83,8 +83,8 @@ def main() -> None:
           f"{'DIK ms':>8s} {'ratio':>6s}  steps/evals (free, DLS, DIK)  end")
     for method, task, amount in CASES:
         overrides = dict(common)
-        if args.estimator == "true" and method in ("ibvs", "partitioned", "2.5d"):
-            overrides["estimator"] = "auto"  # laws without a "true" variant
+        if args.estimator == "true-pose" and method in ("ibvs", "partitioned", "2.5d"):
+            overrides["estimator"] = "auto"  # laws without a "true-pose" variant
         common_here, common = common, overrides
         run_task(method, task, amount, **common)  # warm up imports and caches
         free_s, free = median_run(args.repeats, method, task, amount, **common)

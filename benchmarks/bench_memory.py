@@ -38,7 +38,7 @@ def main() -> None:
     parser.add_argument("--arm", action="store_true",
                         help="the camera on the PUMA 560, in the arm study's scene")
     args = parser.parse_args()
-    overrides: dict = {"estimator": "true"} if args.law in ("pbvs", "shortest-path") else {}
+    overrides: dict = {"estimator": "true-pose"} if args.law in ("pbvs", "shortest-path") else {}
     amounts = np.linspace(5.0, 60.0, 12)
     if args.arm:
         from drake_vs.config.scenario import load_scenario

@@ -34,9 +34,9 @@ CASES = [
 ]
 # (law, estimator, the reference loop's law)
 VARIANTS = [
-    ("pbvs", "true", "pbvs"),
+    ("pbvs", "true-pose", "pbvs"),
     ("pbvs", "fiore", "pbvs"),
-    ("shortest-path", "true", "shortest-path"),
+    ("shortest-path", "true-pose", "shortest-path"),
     ("shortest-path", "fiore", "shortest-path"),
     ("hybrid", "homography", "shortest-path"),
     ("deguchi", "fiore", "deguchi"),

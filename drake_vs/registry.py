@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses as dc
 import importlib
+import warnings
 from collections.abc import Callable
 from functools import cache
 from typing import Any
@@ -35,11 +36,21 @@ BUILT_IN_LAWS = {
 # image), and "auto" (a Scenario's default) the law's first estimator.
 BUILT_IN_ESTIMATORS = {  # (the order in which a law from outside the package is served)
     "fiore": "drake_vs.estimation.fiore:FiorePoseEstimator",
-    "true": "drake_vs.estimation.true_pose:TruePoseEstimator",
+    "true-pose": "drake_vs.estimation.true_pose:TruePoseEstimator",
     "refined": "drake_vs.estimation.refined:RefinedPoseEstimator",
     "homography": "drake_vs.estimation.homography_estimator:HomographyEstimator",
 }
 NO_ESTIMATOR = "none"
+# Estimators that were renamed: old name → new. The old name still works, with a notice.
+# ("true" became "true-pose": YAML reads an unquoted ``estimator: true`` as a boolean.)
+RENAMED_ESTIMATORS = {"true": "true-pose"}
+
+
+_noticed: set[str] = set()  # the renamed names used so far
+
+
+class RenamedWarning(FutureWarning):
+    """A name that was renamed was used (it still works; the notice names the new one)."""
 
 
 @dc.dataclass(frozen=True)
@@ -99,6 +110,19 @@ def estimator_info(name: str) -> EstimatorInfo:
 def estimator_names() -> tuple[str, ...]:
     """Every built-in estimator's name, and "none"."""
     return (*BUILT_IN_ESTIMATORS, NO_ESTIMATOR)
+
+
+def current_estimator_name(name: str) -> str:
+    """``name``, or the new name of a renamed estimator (RENAMED_ESTIMATORS), with a notice
+    (a ``RenamedWarning``, once a process)."""
+    new = RENAMED_ESTIMATORS.get(name)
+    if new is None:
+        return name
+    if name not in _noticed:
+        _noticed.add(name)
+        warnings.warn(f"the estimator {name!r} is now called {new!r} ({name!r} still works)",
+                      RenamedWarning, stacklevel=3)
+    return new
 
 
 def estimators_giving(estimate: str | None) -> tuple[str, ...]:

@@ -71,7 +71,7 @@ def wound_up(mapping: str, **overrides):
     arm = {"initial_joint_positions_deg": START_DEG, "goal_joint_positions_deg": GOAL_DEG,
            "position_limits_deg": LIMITS_DEG, "mapping": mapping,
            "limit_reached_margin": 1e-9}
-    return run_task("pbvs", "optical-axis-rotation", 0.0, arm=arm, estimator="true",
+    return run_task("pbvs", "optical-axis-rotation", 0.0, arm=arm, estimator="true-pose",
                     **scaled(simulator_config=TIGHT, **overrides))
 
 

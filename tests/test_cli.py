@@ -28,13 +28,30 @@ def test_run_json_prints_the_metrics():
 
 
 def test_estimator_choice():
-    runs = {estimator: json.loads(drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation",
-                                           "--amount", "20", "--json", "--estimator",
-                                           estimator).stdout)
-            for estimator in ("true", "fiore")}
-    assert runs["true"]["estimator"] == "true" and runs["fiore"]["estimator"] == "fiore"
-    assert runs["true"]["time_to_convergence_s"] == pytest.approx(
+    ran = {estimator: drake_vs("run", "--method", "pbvs", "--task", "y-axis-rotation",
+                               "--amount", "20", "--json", "--estimator", estimator)
+           for estimator in ("true-pose", "fiore", "true")}
+    runs = {estimator: json.loads(done.stdout) for estimator, done in ran.items()}
+    assert runs["true-pose"]["estimator"] == "true-pose"
+    assert runs["fiore"]["estimator"] == "fiore"
+    assert runs["true-pose"]["time_to_convergence_s"] == pytest.approx(
         runs["fiore"]["time_to_convergence_s"], abs=1e-9)
+    # The old name of the true pose still runs it, with a one-line notice of the new name.
+    assert runs["true"]["estimator"] == "true-pose"
+    assert runs["true"]["time_to_convergence_s"] == runs["true-pose"]["time_to_convergence_s"]
+    assert ran["true"].stderr.splitlines() == [
+        "drake-vs: notice: the estimator 'true' is now called 'true-pose' ('true' still works)"]
+    assert ran["true-pose"].stderr == ""
+
+
+def test_an_unquoted_true_in_yaml_says_it_is_a_boolean():
+    failed = drake_vs("run", "--method", "pbvs", "--task", "general-motion", "--amount", "30",
+                      "--set", "{estimator: true}")
+    assert failed.returncode == 2 and len(failed.stderr.splitlines()) == 1
+    assert "as a boolean" in failed.stderr and "true-pose" in failed.stderr
+    assert drake_vs("run", "--method", "pbvs", "--task", "general-motion", "--amount", "30",
+                    "--json", "--set",
+                    "{estimator: true-pose}").returncode == 0
 
 
 @pytest.mark.parametrize("command", ["plot", "replay"])
@@ -57,7 +74,8 @@ def test_plot_and_replay_take_run_s_estimator(command):
 def test_the_help_names_every_estimator_and_reads_as_plain_text():
     for command in ("run", "plot", "replay"):
         shown = " ".join(drake_vs(command, "--help").stdout.split())
-        for estimator in ("fiore", "true", "refined", "homography", "none"):  # docs/estimators.md
+        # every estimator of docs/estimators.md
+        for estimator in ("fiore", "true-pose", "refined", "homography", "none"):
             assert f"{estimator}," in shown, (command, estimator)
     top = drake_vs("--help").stdout
     assert "``" not in top and "drake-vs command line" in top

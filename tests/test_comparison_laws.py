@@ -97,7 +97,7 @@ def test_deguchi_pbvs_and_shortest_path_agree_under_optical_axis_translation():
 ])
 def test_rank_loss_ends_the_run_as_singular(method, points):
     result = run_task(method, "general-motion", 20.0, target={"points_O": points},
-                      **({"estimator": "true"} if method == "deguchi" else {}))
+                      **({"estimator": "true-pose"} if method == "deguchi" else {}))
     assert result.metrics.termination == "singular"
     assert "lost rank" in result.termination_message
     assert np.all(np.isfinite(result.p_WC))

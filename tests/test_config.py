@@ -78,7 +78,7 @@ def test_missing_file_is_a_config_error(tmp_path):
         ({"target": {"points_O": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}}, "at least 4"),
         ({"method": "hybrid", "target": {"plane_point_indices": [0, 1, 2, 4]}}, "coplanar"),
         ({"method": "hybrid", "target": {"plane_point_indices": [0, 1, 2]}}, "at least 4"),
-        ({"method": "hybrid", "estimator": "true"}, "does not serve hybrid"),
+        ({"method": "hybrid", "estimator": "true-pose"}, "does not serve hybrid"),
         ({"method": "pbvs", "estimator": "homography"}, "does not serve pbvs"),
         ({"goal_distance_estimate_m": 0.0}, "goal_distance_estimate_m"),
         ({"sensor": {"frame_period_s": -0.1}}, "frame_period_s"),

@@ -76,7 +76,7 @@ SCENARIO_FIELDS = {
     "task": names(TASKS),
     "amount": numbers(-200.0, 200.0),
     "gain": numbers(0.01, 20.0),
-    "estimator": names(["auto", "true", "fiore", "homography", "none"]),
+    "estimator": names(["auto", "true-pose", "fiore", "homography", "none"]),
     "goal_distance_estimate_m": st.none() | numbers(0.1, 5.0),
     "goal_distance_scale": numbers(0.1, 3.0),
     "ibvs_depth": names(["current", "desired", "mean"]),
@@ -222,7 +222,7 @@ def outside_law(inputs: list, outputs: list, value: float) -> str:
 
 @CONTRACT
 @given(INPUTS, OUTPUTS, OUTPUT_VALUES,
-       mostly(st.just("auto"), st.sampled_from(["true", "homography", "none"])),
+       mostly(st.just("auto"), st.sampled_from(["true-pose", "homography", "none"])),
        mostly(st.just(False), st.just(True)))
 def test_every_outside_law_is_an_error_or_a_run_with_a_reason(inputs, outputs, value,
                                                               estimator, adaptive):

@@ -19,7 +19,7 @@ from drake_vs.plant.projection import points_in_camera
 TIGHT = {"simulator_config": {"accuracy": 1e-9}}
 #: The estimator that gives each law exactly what its reference uses: the true pose for
 #: Deguchi's p_CD; the image laws read no estimate.
-ESTIMATOR = {"ibvs": "none", "partitioned": "none", "deguchi": "true"}
+ESTIMATOR = {"ibvs": "none", "partitioned": "none", "deguchi": "true-pose"}
 CASES = [
     ("ibvs", "optical-axis-rotation", 90.0),
     ("ibvs", "general-motion", 30.0),

@@ -11,7 +11,7 @@ from drake_vs.api import run_task
 @pytest.mark.parametrize("latency_frames", [0, 2])
 def test_a_sampled_cameras_measurement_error_is_its_noise_whatever_the_latency(latency_frames):
     sigma = 0.7
-    result = run_task("pbvs", "general-motion", 30.0, estimator="true", sensor={
+    result = run_task("pbvs", "general-motion", 30.0, estimator="true-pose", sensor={
         "frame_period_s": 0.05, "noise_std_px": sigma, "latency_frames": latency_frames})
     summary = result.summary()
     # |n| of 2-D Gaussian noise is Rayleigh: median σ √(2 ln 2), 95th percentile σ √(2 ln 20).
@@ -22,15 +22,15 @@ def test_a_sampled_cameras_measurement_error_is_its_noise_whatever_the_latency(l
 
 
 def test_a_noise_free_sampled_camera_measures_exactly_and_a_continuous_one_has_no_frames():
-    sampled = run_task("pbvs", "general-motion", 30.0, estimator="true",
+    sampled = run_task("pbvs", "general-motion", 30.0, estimator="true-pose",
                        sensor={"frame_period_s": 0.05, "latency_frames": 1}).summary()
     assert sampled["measurement_error_p95_px"] < 1e-6
-    continuous = run_task("pbvs", "general-motion", 30.0, estimator="true").summary()
+    continuous = run_task("pbvs", "general-motion", 30.0, estimator="true-pose").summary()
     assert continuous["measurement_error_median_px"] is None
 
 
 def test_the_final_pose_error_against_drakes_angle_axis():
-    result = run_task("pbvs", "general-motion", 30.0, estimator="true", horizon_s=0.5)
+    result = run_task("pbvs", "general-motion", 30.0, estimator="true-pose", horizon_s=0.5)
     summary = result.summary()
     R_DC = RotationMatrix(result.R_WC[-1])  # the goal's orientation is the identity
     assert summary["final_rotation_error_deg"] == pytest.approx(

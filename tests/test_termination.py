@@ -12,7 +12,7 @@ PASSED_POINT = {"points_O": [[0.25, 0.25, 0.0], [-0.25, 0.25, 0.0], [0.0, 0.0, -
 # front, while the object origin lies in its image plane.
 SIDEWAYS = {"points_O": [[1.0, 0.1, 0.0], [1.0, -0.1, 0.0], [1.2, 0.0, 0.1]]}
 # Targets this small have no Fiore pose: these tests use the true pose.
-TRUE_POSE = {"estimator": "true"}
+TRUE_POSE = {"estimator": "true-pose"}
 
 
 def test_point_behind_camera_mid_run():

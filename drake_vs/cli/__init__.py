@@ -6,8 +6,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+import warnings
+from collections.abc import Iterator
 
 from drake_vs.cli import commands
 from drake_vs.cli.arguments import parser
@@ -21,8 +24,32 @@ COMMANDS = {name: getattr(commands, f"{name}_command") for name in (
     "laws")}
 
 
+@contextlib.contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """drake_vs's own warnings printed as one line each, ``drake-vs: warning: …`` (and a
+    renamed name's, a ``FutureWarning``, as ``drake-vs: notice: …``); others as Python does."""
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if not category.__module__.startswith("drake_vs"):
+            return shown(message, category, filename, lineno, file, line)
+        word = "notice" if issubclass(category, FutureWarning) else "warning"
+        print(f"drake-vs: {word}: {message}", file=sys.stderr if file is None else file)
+
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = shown
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input, 130 for Ctrl-C)."""
+    with one_line_warnings():
+        return _main(argv)
+
+
+def _main(argv: list[str] | None) -> int:
     try:
         args = parser().parse_args(argv)
         command = COMMANDS[args.command]

@@ -52,8 +52,8 @@ class Scenario:
     gain: float = 1.0
     # Pose estimator: "auto" (Fiore's for the position-based laws and Deguchi's, as the
     # paper; the homography for the hybrid and 2.5-D laws; none for IBVS and partitioned),
-    # or "true", "fiore", "refined" (Fiore's pose refined on the reprojection error),
-    # "homography", "none" (docs/laws/index.md).
+    # or "true-pose" (the exact pose; formerly "true"), "fiore", "refined" (Fiore's pose
+    # refined on the reprojection error), "homography", "none" (docs/laws/index.md).
     estimator: str = "auto"
     # The hybrid and 2.5-D laws' estimate d̂* of the plane's distance from the goal, m;
     # None: exact.

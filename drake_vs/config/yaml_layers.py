@@ -73,6 +73,10 @@ def layer_yaml(schema, defaults, *, filename: str | Path | None = None,
         field = _failing_field(schema, result, filename, texts)
         if field is not None and f"'{field.rsplit('.', 1)[-1]}'" not in first_line:
             first_line = f"{field}: {first_line}"
+        if "yaml data of type <class 'bool'>" in first_line and "<class 'str'>" in first_line:
+            first_line += (" (YAML reads an unquoted true, false, yes, no, on or off as a "
+                           "boolean: quote it" + (", or write the estimator true-pose)"
+                                                  if "'estimator'" in first_line else ")"))
         raise ConfigError(f"{what}: {first_line}") from None
     return result
 

@@ -111,6 +111,6 @@ DeguchiController.law_info = LawInfo(
     summary="Deguchi (1998): shortest-path translation, image-Jacobian rotation "
             "(docs/laws/deguchi.md)",
     make=lambda scenario: DeguchiController(**image_law_arguments(scenario)),
-    estimators=("fiore", "true", "refined"),
+    estimators=("fiore", "true-pose", "refined"),
     colour="#2ca02c", marker="^",  # tab:green
     interaction_matrix=_rotation_matrix)

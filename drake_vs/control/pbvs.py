@@ -59,5 +59,5 @@ def _for_scenario(scenario) -> PbvsController:
 
 PbvsController.law_info = LawInfo(
     title="PBVS", summary="position-based visual servoing (docs/laws/pbvs.md)",
-    make=_for_scenario, estimators=("fiore", "true", "refined"),
+    make=_for_scenario, estimators=("fiore", "true-pose", "refined"),
     colour="#1f77b4", marker="o")  # tab:blue

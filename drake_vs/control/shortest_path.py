@@ -123,6 +123,6 @@ def _for_scenario(scenario) -> ShortestPathController:
 ShortestPathController.law_info = LawInfo(
     title="shortest path (Kyrki et al.)",
     summary="the paper's shortest-path law (docs/laws/shortest-path.md)",
-    make=_for_scenario, estimators=("fiore", "true", "refined"),
+    make=_for_scenario, estimators=("fiore", "true-pose", "refined"),
     colour="#d62728", marker="s",  # tab:red
     interaction_matrix=goal_rotation_matrix, camera_path="straight")

@@ -35,13 +35,13 @@ def check_estimator(scenario: Scenario) -> None:
     if plugins.is_external(scenario.estimator, plugins.ESTIMATOR_GROUP):
         plugins.load(scenario.estimator, plugins.ESTIMATOR_GROUP)
         return
+    estimator = resolved_estimator(scenario)
     if scenario.method in METHODS:
         allowed = estimators_of(scenario.method, {}) or ("none",)
-        if scenario.estimator != "auto" and scenario.estimator not in allowed:
+        if scenario.estimator != "auto" and estimator not in allowed:
             raise ConfigError(f"estimator {scenario.estimator!r} does not serve "
                               f"{scenario.method}; choose one of: auto, {', '.join(allowed)}"
                               + did_you_mean(scenario.estimator, allowed))
-    estimator = resolved_estimator(scenario)
     try:
         check_target_for(estimator, scenario.target)
     except ValueError as error:

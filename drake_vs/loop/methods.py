@@ -51,7 +51,7 @@ def estimators_of(method: str, law_arguments: dict) -> tuple[str, ...]:
         return info.estimators
     if info is not None and info.estimators:  # a law from outside that names its own
         _check_declared_estimators(method, info.estimators)
-        return tuple(info.estimators)
+        return tuple(registry.current_estimator_name(name) for name in info.estimators)
     return registry.estimators_giving(plugins.law_reads(method, law_arguments))
 
 
@@ -60,7 +60,7 @@ def resolved_estimator(scenario: Scenario) -> str:
     (for a law from outside the package, the first built-in estimator that gives what it
     reads; "none" for a law that reads no estimate)."""
     if scenario.estimator != "auto":
-        return scenario.estimator
+        return registry.current_estimator_name(scenario.estimator)
     estimators = estimators_of(scenario.method, scenario.law_arguments())
     return estimators[0] if estimators else registry.NO_ESTIMATOR
 
@@ -69,7 +69,8 @@ def _check_declared_estimators(method: str, estimators: object) -> None:
     """Raise ConfigError unless a law's own ``LawInfo.estimators`` are built-in names."""
     known = registry.estimator_names()
     if isinstance(estimators, str) or not all(
-            isinstance(name, str) and name in known for name in estimators):
+            isinstance(name, str) and (name in known or name in registry.RENAMED_ESTIMATORS)
+            for name in estimators):
         raise ConfigError(f"law {method!r}: its law_info.estimators must be a tuple of "
                           f"built-in estimators ({', '.join(known)}), got {estimators!r}")
 

@@ -50,7 +50,7 @@ class PluginWarning(UserWarning):
 
 # The names the package's own estimators take: an installed one never replaces them (the
 # built-in laws' names are kept from installed ones by drake_vs.loop.methods.law_names).
-BUILT_IN_ESTIMATOR_NAMES = ("auto", *registry.estimator_names())
+BUILT_IN_ESTIMATOR_NAMES = ("auto", *registry.estimator_names(), *registry.RENAMED_ESTIMATORS)
 
 
 def warn_shadowed(point: importlib.metadata.EntryPoint, group: str) -> None:

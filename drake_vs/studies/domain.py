@@ -71,8 +71,9 @@ class DomainStudy:
         return sample_poses(self.sampling, self.scenario, "domain.sampling")
 
     def estimator_for(self, method: str) -> str:
-        if self.oracle_pose and "true" in estimators_of(method, self.scenario.law_arguments()):
-            return "true"
+        if self.oracle_pose and "true-pose" in estimators_of(method,
+                                                       self.scenario.law_arguments()):
+            return "true-pose"
         return self.scenario.estimator
 
     def spec(self, method: str, pose: StartPose, base: str | None = None) -> RunSpec:

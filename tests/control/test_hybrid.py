@@ -64,7 +64,7 @@ def test_control_point_in_the_image_plane_is_singular():
                                               ("optical-axis-rotation", 170.0)])
 def test_closed_loop_hybrid_is_the_shortest_path_trajectory(task, amount):
     hybrid = run_task("hybrid", task, amount)
-    shortest = run_task("shortest-path", task, amount, estimator="true")
+    shortest = run_task("shortest-path", task, amount, estimator="true-pose")
     assert hybrid.metrics.termination == "converged"
     np.testing.assert_array_equal(hybrid.t, shortest.t)
     np.testing.assert_allclose(hybrid.p_WC, shortest.p_WC, atol=1e-6)

@@ -135,7 +135,7 @@ def test_non_finite_pixels_and_points_behind_the_camera():
 @pytest.mark.parametrize("law", ["pbvs", "shortest-path"])
 def test_closed_loop_on_fiore_equals_closed_loop_on_the_true_pose(law):
     fiore = run_task(law, "general-motion", 50.0, estimator="fiore")
-    true = run_task(law, "general-motion", 50.0, estimator="true")
+    true = run_task(law, "general-motion", 50.0, estimator="true-pose")
     np.testing.assert_array_equal(fiore.t, true.t)
     np.testing.assert_allclose(fiore.p_WC, true.p_WC, atol=1e-9)
     np.testing.assert_allclose(fiore.q_WC, true.q_WC, atol=1e-9)

@@ -44,7 +44,7 @@ MODULE = textwrap.dedent('''
 
     TriplePbvs.law_info = LawInfo(
         title="declared law", summary="PBVS at three times the gain",
-        estimators=("true", "fiore"), colour="#123456", marker="*",
+        estimators=("true-pose", "fiore"), colour="#123456", marker="*",
         interaction_matrix=unit_matrix)
 ''')
 
@@ -77,11 +77,11 @@ def test_its_title_colour_marker_and_estimators_are_its_own(declared, capsys):
     status, out, _ = drake_vs(capsys, "laws")
     assert status == 0
     (row,) = [line for line in out.splitlines() if line.startswith(NAME)]
-    assert "true, fiore" in row  # its own default first, not the built-in order
+    assert "true-pose, fiore" in row  # its own default first, not the built-in order
     result = run(scenario=scenario_with(method=NAME, task="optical-axis-rotation",
                                         amount=90.0))
-    assert resolved_estimator(result.scenario) == "true"
-    pbvs = run(scenario=scenario_with(method="pbvs", estimator="true",
+    assert resolved_estimator(result.scenario) == "true-pose"
+    pbvs = run(scenario=scenario_with(method="pbvs", estimator="true-pose",
                                       task="optical-axis-rotation", amount=90.0))
     # PBVS's angle decays as e^(−λt): three times the gain, a third of the time.
     assert result.metrics.time_to_convergence_s == pytest.approx(
@@ -98,19 +98,19 @@ def test_reproduce_and_a_dask_study_find_it(declared, tmp_path, capsys):
     assert status == 0, err
     with open(tmp_path / "runs.csv", newline="", encoding="utf-8") as file:
         rows = {row["method"]: row for row in csv.DictReader(file)}
-    assert rows[NAME]["estimator"] == "true" and rows[NAME]["termination"] == "converged"
+    assert rows[NAME]["estimator"] == "true-pose" and rows[NAME]["termination"] == "converged"
     assert "| amount | PBVS | declared law |" in (tmp_path / "REPORT.md").read_text()
     domain = DomainStudy(methods=[NAME], sampling=PoseSampling(poses=2, seed=3))
     rows = run_domain_study(domain, results_dir=tmp_path / "domain",
                             dask=DaskConfig(workers=1))
-    assert [row["estimator"] for row in rows] == ["true", "true"]
+    assert [row["estimator"] for row in rows] == ["true-pose", "true-pose"]
 
 
 @pytest.mark.parametrize("estimators", ['("nope",)', '"true"', "(3,)"])
 def test_a_declared_estimator_that_is_none_is_one_line(tmp_path, monkeypatch, capsys,
                                                         estimators):
     module = tmp_path / "wrongly_declared.py"
-    module.write_text(MODULE.replace('estimators=("true", "fiore")',
+    module.write_text(MODULE.replace('estimators=("true-pose", "fiore")',
                                      f"estimators={estimators}"), encoding="utf-8")
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.delitem(sys.modules, "wrongly_declared", raising=False)
@@ -120,5 +120,5 @@ def test_a_declared_estimator_that_is_none_is_one_line(tmp_path, monkeypatch, ca
     assert status == 2
     assert err.splitlines() == [
         "drake-vs: error: law 'wrongly_declared:TriplePbvs': its law_info.estimators must "
-        "be a tuple of built-in estimators (fiore, true, refined, homography, none), got "
+        "be a tuple of built-in estimators (fiore, true-pose, refined, homography, none), got "
         f"{ast.literal_eval(estimators)!r}"]

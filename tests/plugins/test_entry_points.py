@@ -36,7 +36,7 @@ def test_drake_vs_laws_lists_the_law_and_the_estimator(capsys):
     status, out, _ = drake_vs(capsys, "laws")
     assert status == 0
     law_line, = [line for line in out.splitlines() if line.startswith(LAW + " ")]
-    assert law_line.split()[1:7] == ["X_CO", "fiore,", "true,", "refined,", ESTIMATOR,
+    assert law_line.split()[1:7] == ["X_CO", "fiore,", "true-pose,", "refined,", ESTIMATOR,
                                      "installed:"]
     assert law_line.endswith(LAW_PATH)
     estimator_line, = [line for line in out.splitlines() if line.startswith(ESTIMATOR + " ")]

@@ -67,7 +67,8 @@ def test_an_installed_plugin_cannot_take_a_built_in_name(installed_distribution)
         "'pbvs' names a built-in law; register it under another name"]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", plugins.PluginWarning)
-        for estimator in ("true", "auto"):  # auto: Fiore's, the default; true: the oracle
+        # auto: Fiore's, the default; true-pose: the oracle
+        for estimator in ("true-pose", "auto"):
             result = run(scenario=scenario_with(method="pbvs", estimator=estimator,
                                                 task="optical-axis-rotation", amount=60.0))
             assert result.metrics.termination == "converged"
@@ -116,7 +117,7 @@ def test_a_law_named_with_markup_is_escaped_in_the_replay(tmp_path, monkeypatch)
     plugins.load.cache_clear()
     try:
         result = run(scenario=scenario_with(method=name, task="general-motion", amount=30.0,
-                                            estimator="true"))
+                                            estimator="true-pose"))
         page = replay_html([result])
     finally:
         plugins.installed.cache_clear()

@@ -91,7 +91,7 @@ def test_a_domain_study_on_dask_runs_the_law(tmp_path, client):
     for pose in {row["pose"] for row in rows}:
         pbvs, = [r for r in rows if r["pose"] == pose and r["method"] == "pbvs"]
         law, = [r for r in rows if r["pose"] == pose and r["method"] == LAW]
-        assert law["estimator"] == pbvs["estimator"] == "true"  # the study's oracle pose
+        assert law["estimator"] == pbvs["estimator"] == "true-pose"  # the study's oracle pose
         assert law["termination"] == pbvs["termination"]
         if pbvs["termination"] == "converged":  # the same path, twice as fast
             assert law["time_to_convergence_s"] == pytest.approx(

@@ -34,7 +34,7 @@ def test_structure_names_every_system_and_connection():
     assert "edge controller.V_C -> camera_kinematics.V_C" in structure
     # Fiore's estimator (the default) reads the image; the true pose reads the camera pose.
     assert "edge camera_projection.image_points -> pose_estimator.image_points" in structure
-    true_pose = diagram_structure(method_diagram("shortest-path", "true"))
+    true_pose = diagram_structure(method_diagram("shortest-path", "true-pose"))
     assert "edge camera_kinematics.X_WC -> pose_estimator.X_WC" in true_pose
     hybrid = diagram_structure(method_diagram("hybrid"))
     assert "edge pose_estimator.homography -> controller.homography" in hybrid
@@ -42,7 +42,7 @@ def test_structure_names_every_system_and_connection():
 
 def test_signatures_differ_between_variants():
     variants = diagram_variants()
-    assert set(variants) >= {"pbvs", "pbvs-true", "shortest-path", "hybrid"}
+    assert set(variants) >= {"pbvs", "pbvs-true-pose", "shortest-path", "hybrid"}
     assert {method for method, _ in variants.values()} == set(METHODS)
     signatures = {structure_signature(method_diagram(*v)) for v in variants.values()}
     assert len(signatures) == len(variants)

@@ -48,7 +48,7 @@ def test_shortest_path_converges_on_rendered_images(estimator, noise_std_px):
 
 # The goal 0.35 m from the target: its corners' dots are outside the image there, so a
 # camera that approaches along the optical axis pushes them out on the way.
-NEAR_GOAL = {"X_OD": {"translation": [0.0, 0.0, -0.35]}, "estimator": "true",
+NEAR_GOAL = {"X_OD": {"translation": [0.0, 0.0, -0.35]}, "estimator": "true-pose",
              "camera": {**SMALL_CAMERA, "image_plane": "infinite"}}
 
 
@@ -78,7 +78,7 @@ def test_a_dot_pushed_out_of_the_image_ends_the_run_when_it_left():
 
 
 def test_a_dot_too_small_at_the_start_ends_the_run_at_once():
-    result = run_task("pbvs", "optical-axis-translation", -6.0, estimator="true",
+    result = run_task("pbvs", "optical-axis-translation", -6.0, estimator="true-pose",
                       sensor={**RENDERED, "dot_radius_m": 0.005}, divergence_factor=10.0)
     assert result.metrics.termination == "features_lost"
     assert "too small to detect" in result.termination_message
@@ -104,7 +104,7 @@ def test_no_egl_is_one_line_that_names_the_package(monkeypatch, capsys):
     monkeypatch.setattr(scene.ctypes, "CDLL", no_library)
     assert cli.main(["run", "--method", "pbvs", "--task", "general-motion", "--amount", "30",
                      "--set", "{sensor: {rendered: true, frame_period_s: 0.1}, "
-                     "estimator: 'true'}"]) == 2
+                     "estimator: true-pose}"]) == 2
     (line,) = capsys.readouterr().err.splitlines()
     assert line.startswith("drake-vs: error: ") and "libegl1" in line
 

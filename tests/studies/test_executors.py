@@ -112,7 +112,7 @@ def test_batches_group_runs_that_share_a_loop():
     specs = [RunSpec.make(base, method="pbvs", amount=a) for a in range(5)]
     specs += [RunSpec.make(base, method="ibvs", amount=0),
               RunSpec.make(other, method="pbvs", amount=0),
-              RunSpec.make(base, method="pbvs", amount=9, estimator="true")]
+              RunSpec.make(base, method="pbvs", amount=9, estimator="true-pose")]
     jobs = [Job(str(i), spec) for i, spec in enumerate(specs)]
     shuffled = [jobs[i] for i in (0, 5, 1, 6, 2, 7, 3, 4)]
     assert [[job.key for job in batch] for batch in batches(shuffled, 2)] == [

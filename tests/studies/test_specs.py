@@ -62,6 +62,6 @@ def test_grouping_is_set_up_law_and_estimator():
     a = RunSpec.make(text, method="pbvs", task="general-motion", amount=10)
     b = RunSpec.make(text, method="pbvs", task="y-axis-rotation", amount=20,
                      X_DC_initial=np.eye(4))
-    c = RunSpec.make(text, method="pbvs", estimator="true")
+    c = RunSpec.make(text, method="pbvs", estimator="true-pose")
     assert a.grouping() == b.grouping() == (text, "pbvs", None)
-    assert c.grouping() == (text, "pbvs", "true")
+    assert c.grouping() == (text, "pbvs", "true-pose")

@@ -81,7 +81,7 @@ def test_the_key_covers_the_set_up_and_every_change():
         RunSpec.make("method: pbvs\n", method="pbvs", task="general-motion", amount=30),
         RunSpec.make("method: pbvs\n", method="ibvs", task="general-motion", amount=31),
         RunSpec.make("method: pbvs\n", method="ibvs", task="general-motion", amount=30,
-                     estimator="true"),
+                     estimator="true-pose"),
         RunSpec.make("method: pbvs\n", method="ibvs", task="general-motion", amount=30,
                      X_DC_initial=np.eye(4)),
     ]}
