@@ -74,6 +74,18 @@ def test_partitioned_handles_a_half_turn_without_retreat(kwargs):
     assert ibvs.metrics.termination == "diverged"
 
 
+def test_partitioned_at_a_half_turn_on_the_standard_target_swings_into_it():
+    # README and docs/laws/index.md: no retreat, but a sideways swing of 1.31 m and then
+    # forward to 1.5 cm in front of the target's plane (z = 0), where the features leave
+    # the finite image at 1.60 s.
+    result = run_task("partitioned", "optical-axis-rotation", 180.0)
+    assert result.metrics.termination == "features_left_image"
+    assert result.t[-1] == pytest.approx(1.60, abs=0.005)
+    assert np.max(np.linalg.norm(result.p_WC, axis=1)) < 1.5 * 1.001  # it does not back away
+    assert np.max(np.linalg.norm(result.p_WC[:, :2], axis=1)) == pytest.approx(1.31, abs=0.005)
+    assert -result.p_WC[-1, 2] == pytest.approx(0.015, abs=0.0005)
+
+
 def test_deguchi_pbvs_and_shortest_path_agree_under_optical_axis_translation():
     """The paper's Fig. 3: along the optical axis the three are essentially one law. PBVS and
     the shortest-path law are exactly the same; Deguchi's image-Jacobian rotation answers the
