@@ -5,6 +5,7 @@ import pytest
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RotationMatrix
 
+from drake_vs import run_task
 from drake_vs.simulation import metrics
 
 
@@ -44,6 +45,28 @@ def test_path_length_ratio_edge_cases():
     assert metrics.path_length_ratio(straight) == pytest.approx(1.0)
 
 
+def test_path_length_ratio_over_a_near_zero_distance_is_undefined():
+    # A start at the goal (a pure rotation): out 1.5 m along the axis and back to 8 mm from
+    # where it started, which is 8 mm from the goal. 3 m / 8 mm would read 375.
+    p_WD = np.zeros(3)
+    out_and_back = np.array([[0.0, 0, 0], [0.0, 0, -1.5], [0.008, 0, 0]])
+    assert metrics.path_length(out_and_back) == pytest.approx(1.5 + np.hypot(1.5, 0.008))
+    assert metrics.path_length_ratio(out_and_back) == pytest.approx(
+        (1.5 + np.hypot(1.5, 0.008)) / 0.008)  # without the goal: the bare ratio
+    assert metrics.path_length_ratio(out_and_back, p_WD) is None
+    # A run that travels a metre and stops 8 mm short of the goal keeps its ratio.
+    p_WD = np.array([1.008, 0.0, 0.0])
+    bent = np.array([[0.0, 0, 0], [0.5, 0.5, 0], [1.0, 0, 0]])
+    assert metrics.path_length_ratio(bent, p_WD) == pytest.approx(np.sqrt(2))
+    # Either side of the edge: a start RATIO_SPAN times as far from the goal as the end, which
+    # stops e beyond (1, 0, 0): 1 + e = RATIO_SPAN e.
+    edge = 1.0 / (metrics.RATIO_SPAN - 1.0)
+    p_WD = np.array([1.0 + 0.99 * edge, 0.0, 0.0])
+    assert metrics.path_length_ratio(bent, p_WD) == pytest.approx(np.sqrt(2))
+    p_WD = np.array([1.0 + 1.01 * edge, 0.0, 0.0])
+    assert metrics.path_length_ratio(bent, p_WD) is None
+
+
 @pytest.mark.parametrize("angle_deg", [0.0, 1e-7, 45.0, 179.9, 180.0])
 def test_rotation_angle_against_drake(angle_deg):
     axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
@@ -74,3 +97,14 @@ def test_max_of_defined_skips_nan_and_gives_nan_for_none():
         warnings.simplefilter("error")  # numpy's nanmax would warn on an all-NaN slice
         assert max_of_defined(np.array([1.0, np.nan, 3.0])) == 3.0
         assert math.isnan(max_of_defined(np.array([np.nan, np.nan])))
+
+
+def test_ibvs_backing_away_under_a_rotation_has_a_path_length_but_no_ratio():
+    # docs/metrics.md: 120° about the optical axis, IBVS backs away 1.5 m and comes back; its
+    # 3 m of path over the 8 mm from its start to where it stopped would read 378.9.
+    summary = run_task("ibvs", "optical-axis-rotation", 120.0).summary()
+    assert summary["termination"] == "converged" and summary["path_length_ratio"] is None
+    assert summary["camera_path_length_m"] == pytest.approx(2.98, abs=0.005)
+    assert summary["max_camera_excursion_m"] == pytest.approx(1.50, abs=0.005)
+    bare = summary["camera_path_length_m"] / summary["final_position_error_m"]  # start = goal
+    assert bare == pytest.approx(378.9, abs=0.5)

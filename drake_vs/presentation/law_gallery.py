@@ -24,6 +24,7 @@ GALLERY_COLUMNS = {
     "max_feature_excursion_px": "max feature excursion (px)",
     "max_camera_excursion_m": "max camera excursion (m)",
     "path_length_ratio": "path length ratio",
+    "camera_path_length_m": "camera path (m)",
 }
 
 

@@ -100,16 +100,34 @@ def max_camera_rotation_deg(R_WC: np.ndarray, R_WD: np.ndarray) -> float:
     return float(np.degrees(np.max(rotation_angles(R_DC))))
 
 
-def path_length_ratio(p_WC: np.ndarray, *, tolerance_m: float = 1e-9) -> float | None:
-    """Length of the camera centre's path over ‖p_WC(0) − p_WC(end)‖.
+# path_length_ratio is defined only when the start's distance from the goal is at least this
+# many times the end's: then its start-to-end distance is within a factor of two of the
+# straight segment to the goal, and it does not measure where in its tolerance a run stopped.
+RATIO_SPAN = 2.0
 
-    1 for a straight line; 1 also when the camera centre never moves; None when it moved but
-    came back to where it started (the ratio is unbounded).
+
+def path_length(p_WC: np.ndarray) -> float:
+    """Length of the camera centre's path, the polyline through the samples, m."""
+    return float(np.sum(np.linalg.norm(np.diff(p_WC, axis=0), axis=1)))
+
+
+def path_length_ratio(p_WC: np.ndarray, p_WD: np.ndarray | None = None, *,
+                      tolerance_m: float = 1e-9) -> float | None:
+    """Length of the camera centre's path over ‖p_WC(0) − p_WC(end)‖ (docs/metrics.md).
+
+    1 for a straight line; 1 also when the camera centre never moves. None where the ratio
+    says nothing: when the camera moved but came back to where it started (unbounded), or,
+    given the goal ``p_WD``, when the start's distance from the goal is under RATIO_SPAN
+    times the end's (a start at the goal, as on a pure rotation, would divide the path by
+    the few millimetres from the goal at which the run stopped).
     """
-    length = float(np.sum(np.linalg.norm(np.diff(p_WC, axis=0), axis=1)))
+    length = path_length(p_WC)
     displacement = float(np.linalg.norm(p_WC[-1] - p_WC[0]))
     if displacement <= tolerance_m:
         return 1.0 if length <= tolerance_m else None
+    if p_WD is not None and (float(np.linalg.norm(p_WD - p_WC[0]))
+                             < RATIO_SPAN * float(np.linalg.norm(p_WC[-1] - p_WD))):
+        return None
     return length / displacement
 
 

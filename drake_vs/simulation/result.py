@@ -71,6 +71,7 @@ class RunResult:
             "initial_feature_excursion_px": metrics.max_of_defined(np.linalg.norm(
                 self.image_points[0].reshape(-1, 2)
                 - np.asarray(self.scenario.camera.principal_point_px), axis=1)),
+            "camera_path_length_m": metrics.path_length(self.p_WC),
             "simulated_time_s": float(self.t[-1]),
             "final_mean_pixel_error_px": float(
                 metrics.mean_pixel_error(self.image_points[-1:], self.s_star)[0]

@@ -237,7 +237,7 @@ def _result(scenario: Scenario, loop: ServoLoop, start: Start, termination: Term
         max_camera_rotation_deg=metrics.max_camera_rotation_deg(
             R_WC, loop.X_WD.rotation().matrix()
         ),
-        path_length_ratio=metrics.path_length_ratio(p_WC),
+        path_length_ratio=metrics.path_length_ratio(p_WC, p_WD),
         max_path_deviation_m=metrics.max_path_deviation_m(p_WC, p_WD),
         features_left_image=metrics.features_left_image(
             image_points, np.asarray(camera.image_size_px)

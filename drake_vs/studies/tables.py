@@ -21,7 +21,8 @@ METRIC_COLUMNS = [
     "features_left_image", "termination",
 ]
 EXTRA_COLUMNS = [
-    "initial_feature_excursion_px", "final_mean_pixel_error_px", "simulated_time_s",
+    "initial_feature_excursion_px", "final_mean_pixel_error_px", "camera_path_length_m",
+    "simulated_time_s",
     "integrator_steps", "derivative_evaluations", "key",
 ]
 TABLE_COLUMNS = CONFIG_COLUMNS + METRIC_COLUMNS + EXTRA_COLUMNS
