@@ -74,6 +74,9 @@ class LawInfo:
     # The path it shapes: "straight" (the camera centre's, the shortest), "image" (the
     # features' in the image, which may take the camera far), or None.
     camera_path: str | None = None
+    # The image point it drives on a straight line to its goal, drawn in its feature tracks:
+    # "origin" (the image of the target frame's origin O), or None.
+    image_point: str | None = None
 
 
 @dc.dataclass(frozen=True)

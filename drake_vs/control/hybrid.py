@@ -104,4 +104,4 @@ HybridController.law_info = LawInfo(
     make=lambda scenario: HybridController(**homography_law_arguments(scenario)),
     estimators=("homography",),
     colour="#ff7f0e", marker="x",  # tab:orange
-    interaction_matrix=goal_rotation_matrix)
+    interaction_matrix=goal_rotation_matrix, image_point="origin")

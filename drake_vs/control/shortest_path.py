@@ -125,4 +125,5 @@ ShortestPathController.law_info = LawInfo(
     summary="the paper's shortest-path law (docs/laws/shortest-path.md)",
     make=_for_scenario, estimators=("fiore", "true-pose", "refined"),
     colour="#d62728", marker="s",  # tab:red
-    interaction_matrix=goal_rotation_matrix, camera_path="straight")
+    interaction_matrix=goal_rotation_matrix, camera_path="straight",
+    image_point="origin")

@@ -128,4 +128,4 @@ TwoAndHalfDController.law_info = LawInfo(
     make=lambda scenario: TwoAndHalfDController(**homography_law_arguments(scenario)),
     estimators=("homography",),
     colour="#8c564b", marker="D",  # tab:brown
-    interaction_matrix=_translation_block)
+    interaction_matrix=_translation_block, image_point="origin")

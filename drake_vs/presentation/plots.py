@@ -9,7 +9,7 @@ import numpy as np
 
 from drake_vs.geometry import rotations_from_quaternions
 from drake_vs.loop.methods import law_info_of
-from drake_vs.plant.projection import points_in_cameras
+from drake_vs.plant.projection import points_in_cameras, project_many
 from drake_vs.plant.world import X_WO
 from drake_vs.presentation.style import law_label, save_figure
 from drake_vs.simulation import metrics
@@ -26,8 +26,21 @@ def _title(result: RunResult) -> str:
     return f"{law_label(s.method)}, {s.task} {s.amount:g}: {result.metrics.termination}"
 
 
+def origin_track(result: RunResult) -> tuple[np.ndarray, np.ndarray]:
+    """The image of the target frame's origin O (pixels, n×2; NaN behind the camera) at each
+    logged step, and at the goal (2,): the point that the shortest-path, hybrid and 2.5-D
+    laws drive on a straight line (``LawInfo.image_point``)."""
+    camera = result.scenario.camera
+    p_WO = X_WO.translation()[None, :]
+    p_CO = points_in_cameras(rotations_from_quaternions(result.q_WC), result.p_WC, p_WO)
+    X_WD = X_WO @ result.scenario.goal_pose()
+    p_DO = points_in_cameras(X_WD.rotation().matrix()[None], X_WD.translation()[None], p_WO)
+    return project_many(camera, p_CO), project_many(camera, p_DO)[0]
+
+
 def feature_tracks(result: RunResult, axis=None):
-    """Image-plane tracks of every feature, with the image border, start (o) and goal (*)."""
+    """Image-plane tracks of every feature, with the image border, start (o) and goal (*);
+    for a law that drives an image point of its own (``LawInfo.image_point``), its track."""
     figure, axis = _figure(axis)
     uv = result.image_points.reshape(len(result.t), -1, 2)
     for i in range(uv.shape[1]):
@@ -35,7 +48,15 @@ def feature_tracks(result: RunResult, axis=None):
     (start,) = axis.plot(uv[0, :, 0], uv[0, :, 1], "ko", markersize=4, label="start")
     goal = result.s_star.reshape(-1, 2)
     (goal_marks,) = axis.plot(goal[:, 0], goal[:, 1], "k*", markersize=7, label="goal")
-    axis.legend(handles=[start, goal_marks], fontsize=6, loc="best")
+    handles = [start, goal_marks]
+    info = law_info_of(result.scenario.method)
+    if info is not None and info.image_point == "origin":
+        track, at_goal = origin_track(result)
+        (origin,) = axis.plot(track[:, 0], track[:, 1], "k--", linewidth=1.0,
+                              label="image of the origin O (the law's own feature)")
+        axis.plot([track[0, 0], at_goal[0]], [track[0, 1], at_goal[1]], "kx", markersize=6)
+        handles.append(origin)
+    axis.legend(handles=handles, fontsize=6, loc="best")
     width, height = result.scenario.camera.image_size_px
     axis.add_patch(plt.Rectangle((0, 0), width, height, fill=False, color="black"))
     u, v = uv[..., 0], uv[..., 1]

@@ -7,10 +7,13 @@ import xml.etree.ElementTree as ET
 import matplotlib.image
 import numpy as np
 import pytest
+from pydrake.common.eigen_geometry import Quaternion
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_vs import run_task
+from drake_vs.config.scenario import load_scenario
 from drake_vs.presentation import plots
+from drake_vs.simulation import simulate
 
 
 @pytest.fixture(scope="module")
@@ -154,3 +157,36 @@ def test_each_feature_error_and_each_depth_are_the_logs(result):
                           if line.get_linestyle() == "--"})
     expected = sorted({round(float(X_OD.inverse().multiply(p)[2]), 12) for p in points})
     assert goal_depths == expected
+
+
+# A start from which the target's origin is 509 px from its goal image, the image centre.
+OFF_CENTRE = ("X_DC_initial: {translation: [0.3, 0.2, -0.3], "
+              "rotation: !Rpy {deg: [10.0, 20.0, 30.0]}}")
+
+
+@pytest.mark.parametrize("method", ["shortest-path", "hybrid", "2.5d"])
+def test_a_law_that_drives_the_origins_image_shows_it_and_it_runs_straight(method):
+    # These laws drive the image of the target's origin O on a straight line to its goal
+    # (docs/laws/shortest-path.md): the plotted track is that point's pinhole image,
+    # computed here from the logged pose, and it lies on the line from its start to its goal.
+    run = simulate.run(scenario=load_scenario(data=f"{{method: {method}, {OFF_CENTRE}}}"))
+    axis = plots.feature_tracks(run).axes[0]
+    (track,) = [line for line in axis.get_lines() if "origin" in line.get_label()]
+    p_CO = np.array([RigidTransform(RotationMatrix(Quaternion(q / np.linalg.norm(q))), p)
+                     .inverse().translation() for q, p in zip(run.q_WC, run.p_WC, strict=True)])
+    focal = run.scenario.camera.focal_px
+    c_u, c_v = run.scenario.camera.principal_point_px
+    expected = np.column_stack([focal * p_CO[:, 0] / p_CO[:, 2] + c_u,
+                                focal * p_CO[:, 1] / p_CO[:, 2] + c_v])
+    np.testing.assert_allclose(track.get_xydata(), expected, atol=1e-9)
+    start, goal = expected[0], np.array([c_u, c_v])  # the goal looks at O along its axis
+    direction = (goal - start) / np.linalg.norm(goal - start)
+    off_line = (expected - start) @ np.array([-direction[1], direction[0]])
+    assert np.linalg.norm(goal - start) > 20.0  # a track long enough to test
+    assert np.max(np.abs(off_line)) < 0.01  # px; PBVS's is 41 px off its line from here
+    assert "origin" in " ".join(text.get_text() for text in axis.get_legend().get_texts())
+
+
+def test_a_law_without_an_image_point_of_its_own_shows_none(result):
+    axis = plots.feature_tracks(result).axes[0]
+    assert not [line for line in axis.get_lines() if "origin" in line.get_label()]
