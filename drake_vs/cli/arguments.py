@@ -86,10 +86,13 @@ def parser() -> argparse.ArgumentParser:
         sub.add_argument("--workers", type=int, default=None,
                          help="worker processes (default: the study's, 0 = one per core)")
 
-    plot = _command(commands, "plot", "the plots of one run, as PNG and SVG")
+    plot = _command(commands, "plot", "the plots of one run, as PNG and SVG; of several "
+                    "laws, each one's and their comparison")
     replay = _command(commands, "replay", "a 3-D replay of runs as one HTML file")
-    for sub, method_help in ((plot, "the law"), (replay, "the law(s): repeat, or a comma "
-                                                        "list, to show several side by side")):
+    for sub, method_help in ((plot, "the law(s): repeat, or a comma list, for each one's "
+                                    "plots and one comparison"),
+                             (replay, "the law(s): repeat, or a comma list, to show several "
+                                      "side by side")):
         sub.add_argument("--method", required=True, action="append", help=method_help)
         sub.add_argument("--task", required=True, help=f"one of: {', '.join(TASKS)}")
         sub.add_argument("--amount", required=True, type=float, help="the task's amount")

@@ -61,27 +61,35 @@ def _methods(args: argparse.Namespace) -> list[str]:
 
 
 def plot_command(args: argparse.Namespace) -> int:
-    """``drake-vs plot``: one run's plots, as PNG and SVG."""
+    """``drake-vs plot``: one run's plots, as PNG and SVG; for several laws, each one's and
+    their comparison."""
     from drake_vs.presentation.camera_views import check_view_times
+    from drake_vs.presentation.comparison_plots import write_comparison
     from drake_vs.presentation.plots import write_plots
 
     methods = _methods(args)
-    if len(methods) != 1:
-        raise ConfigError("plot takes one --method")
+    if not methods:
+        raise ConfigError("plot needs a law (--method)")
+    if len(set(methods)) != len(methods):
+        raise ConfigError(f"plot: a law named twice in --method {','.join(methods)}")
     check_view_times(args.view_times)
-    scenario = _scenario(args, methods[0])
+    scenarios = [_scenario(args, method) for method in methods]
     _check_out(args.out)
     if args.out.exists() and not args.out.is_dir():
         raise ConfigError(f"--out {args.out} is not a folder")
     made = not args.out.exists()
     args.out.mkdir(parents=True, exist_ok=True)  # fail before simulating
     try:
-        result = _simulated(scenario)
+        results = [_simulated(scenario) for scenario in scenarios]
     except BaseException:  # an error or Ctrl-C: no empty folder left behind
         if made and not any(args.out.iterdir()):
             args.out.rmdir()
         raise
-    for path in write_plots(result, args.out, view_times=args.view_times):
+    if len(results) == 1:
+        paths = write_plots(results[0], args.out, view_times=args.view_times)
+    else:
+        paths = write_comparison(results, args.out, view_times=args.view_times)
+    for path in paths:
         print(path)
     return 0
 
