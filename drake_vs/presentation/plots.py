@@ -19,6 +19,9 @@ TWIST_LABELS = ["v_x", "v_y", "v_z", "ω_x", "ω_y", "ω_z"]
 # Below this ratio of its largest to smallest value a positive curve is drawn on a linear
 # axis: a log axis over less than a decade shows one tick, 10⁰, everywhere.
 LOG_SPAN = 10.0
+# Below this spread, relative to its largest value, a curve is drawn as the constant it is
+# (on an axis from 0), not as its rounding noise blown up to the panel's height.
+FLAT_SPAN = 1e-3
 
 
 def _title(result: RunResult) -> str:
@@ -215,6 +218,10 @@ def condition_number(result: RunResult, axis=None):
         finite = values[np.isfinite(values)]
         if finite.size and finite.min() > 0 and finite.max() / finite.min() >= LOG_SPAN:
             axis.set_yscale("log")
+        elif finite.size and finite.max() - finite.min() < FLAT_SPAN * finite.max():
+            axis.set_ylim(0.0, 2.0 * finite.max())  # a constant, not its rounding noise
+        if axis.get_yscale() == "linear":
+            axis.ticklabel_format(axis="y", useOffset=False)  # values, not 1e-8 + 1
         axis.set_ylabel("cond(L)")
         axis.legend(fontsize=6)
     axis.set_xlabel("t (s)")

@@ -190,3 +190,19 @@ def test_a_law_that_drives_the_origins_image_shows_it_and_it_runs_straight(metho
 def test_a_law_without_an_image_point_of_its_own_shows_none(result):
     axis = plots.feature_tracks(result).axes[0]
     assert not [line for line in axis.get_lines() if "origin" in line.get_label()]
+
+
+def test_a_condition_number_that_hardly_varies_is_drawn_as_the_constant_it_is():
+    # The shortest-path law's L_ω is conditioned 1 to within 1e-7 on general motion: a log
+    # axis would show one tick, 10⁰, and a bare linear one its rounding noise, "1e-8 + 1".
+    axis = plots.condition_number(run_task("shortest-path", "general-motion", 30.0)).axes[0]
+    values = axis.get_lines()[0].get_ydata()
+    assert np.max(values) - np.min(values) < 1e-6 * np.max(values)
+    assert axis.get_yscale() == "linear" and axis.get_ylim() == (0.0, 2.0 * np.max(values))
+    axis.figure.canvas.draw()
+    assert axis.yaxis.get_offset_text().get_text() == ""
+    # IBVS's spans more than a decade under a large optical-axis rotation: a log axis.
+    ibvs = run_task("ibvs", "optical-axis-rotation", 150.0)
+    spread = plots.interaction_condition(ibvs)
+    assert np.nanmax(spread) / np.nanmin(spread) >= plots.LOG_SPAN
+    assert plots.condition_number(ibvs).axes[0].get_yscale() == "log"
