@@ -54,7 +54,10 @@ def test_help_and_version_load_no_heavy_library(argv):
     outcome, stdout = probe(*argv)
     assert outcome == {"status": 0, "loaded": []}
     if argv == ["--version"]:
-        assert stdout.strip() == f"drake-vs {importlib.metadata.version('drake-vs')}"
+        python = ".".join(str(part) for part in sys.version_info[:3])
+        assert stdout.strip() == (f"drake-vs {importlib.metadata.version('drake-vs')} "
+                                  f"(drake {importlib.metadata.version('drake')}, "
+                                  f"Python {python})")
     else:
         assert "usage: drake-vs" in stdout
 

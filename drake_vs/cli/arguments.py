@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
@@ -25,10 +26,15 @@ ESTIMATOR_HELP = ("pose estimator: auto (the law's default: drake-vs laws), "
 
 
 def _version() -> str:
-    try:
-        return f"drake-vs {version('drake-vs')}"
-    except PackageNotFoundError:  # run from a source tree that is not installed
-        return "drake-vs (not installed)"
+    """"drake-vs X (drake Y, Python Z)": what a bug report needs, read from the installed
+    packages' metadata (pydrake is not imported)."""
+    def installed(name: str) -> str:
+        try:
+            return version(name)
+        except PackageNotFoundError:  # run from a source tree that is not installed
+            return "(not installed)"
+    python = ".".join(str(part) for part in sys.version_info[:3])
+    return f"drake-vs {installed('drake-vs')} (drake {installed('drake')}, Python {python})"
 
 
 class _Parser(argparse.ArgumentParser):
