@@ -25,6 +25,7 @@ RECORD = {
     "path_length_ratio": 1.0000000000000002, "max_path_deviation_m": 0.0,
     "features_left_image": False, "termination": "converged",
     "termination_message": "converged at t = 2.5 s", "initial_feature_excursion_px": 300.5,
+    "camera_path_length_m": 1.25,
     "simulated_time_s": 2.5, "final_mean_pixel_error_px": 0.99, "integrator_steps": 41,
     "derivative_evaluations": 290, "wall_time_s": 0.031, "key": "a stale key",
 }
