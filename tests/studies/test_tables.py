@@ -62,7 +62,7 @@ def test_each_table_takes_its_columns_from_the_one_row():
     text = columns_csv([row], ROBUSTNESS_COLUMNS)
     assert text.splitlines()[1] == (
         "ideal,general-motion,60.0,shortest-path,fiore,2.5,310.25,0.125,60.0,"
-        "1.0000000000000002,0.0,false,converged,300.5,0.99,2.5,41,290,k1")
+        "1.0000000000000002,0.0,false,converged,300.5,0.99,1.25,2.5,41,290,k1")
     assert table_csv([row]).splitlines()[1] == text.splitlines()[1].removeprefix("ideal,")
     assert ARM_TABLE_COLUMNS[:4] == ["set", "pose", "rotation_deg", "distance_m"]
     assert DOMAIN_COLUMNS[-len(TABLE_COLUMNS):] == TABLE_COLUMNS
