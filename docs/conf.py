@@ -19,6 +19,7 @@ extensions = [
     "sphinx-mathjax-offline",
     "sphinxarg.ext",
     "drake_vs_docs",
+    "tutorial_figures",
 ]
 source_suffix = {".md": "markdown"}
 exclude_patterns = ["_build", "_generated"]

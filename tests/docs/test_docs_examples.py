@@ -2,50 +2,31 @@
 
 In each page of docs/, ``pycon`` blocks (``>>>`` prompts and the output they must print) are
 checked by doctest, and ``python`` blocks must run; a page's blocks share one namespace, in
-the order they appear, so that a page can build on its earlier examples.
+the order they appear, so that a page can build on its earlier examples. They run as the
+docs build runs the tutorial's pages to make their figures (docs/_ext/tutorial_figures.py).
 """
 
-import contextlib
-import doctest
-import io
-import re
+import sys
 from pathlib import Path
 
 import pytest
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
-BLOCK = re.compile(r"^```(python|pycon)[^\n]*\n(.*?)^```", re.S | re.M)
+sys.path.insert(0, str(DOCS / "_ext"))
+
+from tutorial_figures import blocks, figure_path, run_page, shown_figures  # noqa: E402
+
 PAGES = sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts
                and "_generated" not in p.parts)
-
-
-def blocks(page: Path) -> list[tuple[str, str]]:
-    return BLOCK.findall(page.read_text(encoding="utf-8"))
-
-
-def run_page(page: Path) -> None:
-    namespace: dict = {"__name__": f"docs.{page.stem}"}
-    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
-    parser = doctest.DocTestParser()
-    for number, (kind, code) in enumerate(blocks(page), start=1):
-        where = f"{page.name} block {number}"
-        if kind == "python":
-            with contextlib.redirect_stdout(io.StringIO()):
-                exec(compile(code, where, "exec"), namespace)
-            continue
-        test = parser.get_doctest(code, namespace, where, str(page), 0)
-        output = io.StringIO()
-        result = runner.run(test, out=output.write, clear_globs=False)
-        assert result.failed == 0, output.getvalue()
-        namespace.update(test.globs)  # a DocTest runs on a copy of the namespace
-
-
 PAGES_WITH_CODE = [p for p in PAGES if blocks(p)]
 
 
 @pytest.mark.parametrize("page", PAGES_WITH_CODE, ids=lambda p: str(p.relative_to(DOCS)))
 def test_page_examples(page: Path):
-    run_page(page)
+    figures = run_page(page)
+    if page.parent.name == "tutorial":  # the build saves its figures, which the page shows
+        made = [figure_path(page, number).name for number in range(1, len(figures) + 1)]
+        assert shown_figures(page) == made
 
 
 def test_a_wrong_claim_fails(tmp_path: Path):
