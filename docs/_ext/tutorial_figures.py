@@ -16,6 +16,7 @@ import contextlib
 import doctest
 import hashlib
 import io
+import logging
 import re
 import sys
 import time
@@ -114,16 +115,32 @@ def make_figures(page: Path) -> list[Path]:
     return paths
 
 
-def generate(app) -> None:
-    from sphinx.util import logging
+@contextlib.contextmanager
+def _root_handlers_at_warning():
+    """The root logger's handlers at WARNING for a while: a theme's package
+    (accessible-pygments) gives the root logger a handler for INFO records, which would print
+    those of the Dask cluster that a page starts."""
+    handlers = [(handler, handler.level) for handler in logging.getLogger().handlers]
+    for handler, level in handlers:
+        handler.setLevel(max(level, logging.WARNING))
+    try:
+        yield
+    finally:
+        for handler, level in handlers:
+            handler.setLevel(level)
 
-    logger = logging.getLogger(__name__)
+
+def generate(app) -> None:
+    from sphinx.util import logging as sphinx_logging
+
+    logger = sphinx_logging.getLogger(__name__)
     start = time.perf_counter()
     for page in sorted(TUTORIAL.glob("*.md")):
         if not blocks(page):
             continue
         try:
-            made = [path.name for path in make_figures(page)]
+            with _root_handlers_at_warning():
+                made = [path.name for path in make_figures(page)]
         except Exception as error:  # the page's code failed: the strict build fails
             logger.warning(f"tutorial_figures: {page.relative_to(ROOT)}: "
                            f"{type(error).__name__}: {error}")
