@@ -22,7 +22,7 @@ from drake_vs.registry import LawInfo
 
 def target_centred_velocity(X_CO: RigidTransform, X_OD: RigidTransform, gain: float
                             ) -> np.ndarray:
-    """The twist [v; ω] in C (m/s, rad/s) that drives p_CO to p_DO at the rate λ = gain."""
+    """The twist [v; ω] in C (m/s, rad/s) that drives p_CO to p_DO at the rate λ."""
     R_CD = X_CO.rotation().matrix() @ X_OD.rotation().matrix()
     p_CO, p_DO = X_CO.translation(), X_OD.inverse().translation()
     w = gain * theta_u(R_CD)
@@ -44,7 +44,8 @@ class TargetCentredPbvs(LeafSystem):
     def __init__(self, *, X_OD: RigidTransform, gain: float) -> None:
         super().__init__()
         self._X_OD, self._gain = X_OD, gain
-        self._X_CO = self.DeclareAbstractInputPort("X_CO", AbstractValue.Make(RigidTransform()))
+        self._X_CO = self.DeclareAbstractInputPort(
+            "X_CO", AbstractValue.Make(RigidTransform()))
         self.DeclareVectorOutputPort("V_C", 6, self._calc_V_C,
                                      prerequisites_of_calc={self._X_CO.ticket()})
 
