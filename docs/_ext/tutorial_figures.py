@@ -20,6 +20,7 @@ import logging
 import re
 import sys
 import time
+import warnings
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -116,15 +117,17 @@ def make_figures(page: Path) -> list[Path]:
 
 
 @contextlib.contextmanager
-def _root_handlers_at_warning():
-    """The root logger's handlers at WARNING for a while: a theme's package
-    (accessible-pygments) gives the root logger a handler for INFO records, which would print
-    those of the Dask cluster that a page starts."""
+def _quiet_dask():
+    """Keep a page's Dask cluster out of the build's output: the root logger's handlers at
+    WARNING (a theme's package, accessible-pygments, gives the root logger a handler for
+    INFO records), and no warning that another cluster on this machine holds port 8787."""
     handlers = [(handler, handler.level) for handler in logging.getLogger().handlers]
     for handler, level in handlers:
         handler.setLevel(max(level, logging.WARNING))
     try:
-        yield
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Port 8787 is already in use")
+            yield
     finally:
         for handler, level in handlers:
             handler.setLevel(level)
@@ -139,7 +142,7 @@ def generate(app) -> None:
         if not blocks(page):
             continue
         try:
-            with _root_handlers_at_warning():
+            with _quiet_dask():
                 made = [path.name for path in make_figures(page)]
         except Exception as error:  # the page's code failed: the strict build fails
             logger.warning(f"tutorial_figures: {page.relative_to(ROOT)}: "
