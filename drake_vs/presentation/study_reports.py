@@ -59,7 +59,8 @@ def domain_figures(study: DomainStudy, rows: list[dict], folder: Path) -> list[P
         if t:
             times.hist(t, bins=30, histtype="step", color=color, label=law_label(method))
         if ratio:
-            ratios.hist(np.minimum(ratio, 5.0), bins=np.linspace(1, 5, 41), histtype="step",
+            # A straight path's ratio may round to just below 1: it counts in the first bin.
+            ratios.hist(np.clip(ratio, 1.0, 5.0), bins=np.linspace(1, 5, 41), histtype="step",
                         color=color, label=law_label(method))
     times.set_xlabel("time to convergence (s), converged runs")
     ratios.set_xlabel("path length ratio (clipped at 5), converged runs")
