@@ -11,7 +11,8 @@ the code, written into docs/_generated/ at each build so that it cannot go stale
   --set '{arm: null}'`` writes it (its runs cached in ``benchmark/cache`` between builds),
   whose figures the benchmark page shows;
 - ``laws/<method>.svg`` and ``laws/<method>-runs.md``: each law on every task at a
-  representative amount (drake_vs.presentation.law_gallery).
+  representative amount (drake_vs.presentation.law_gallery);
+- the figures of the getting-started, tasks, conventions and study pages (page_figures).
 """
 
 import os
@@ -87,12 +88,15 @@ def write_law_galleries() -> None:
 
 
 def generate(app) -> None:
+    from page_figures import write_page_figures
+
     start = time.perf_counter()
     write_yaml_reference()
     write_systems_table()
     write_rooms_figure()
     write_law_galleries()
     write_benchmark()
+    write_page_figures()
     print(f"drake_vs_docs: generated docs/_generated in {time.perf_counter() - start:.1f} s")
 
 

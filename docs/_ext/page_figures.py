@@ -1,0 +1,175 @@
+"""The figures of the getting-started, tasks, conventions and study pages, made by the docs
+build into docs/_generated/ (``drake_vs_docs.generate`` calls ``write_page_figures``).
+
+Each set is written by what makes it for a user — ``drake-vs plot`` (``write_plots``), a
+study's run and report (``drake_vs.presentation.reports.report_study``) — or drawn by
+``page_drawings`` from the code's frames and projection. The studies run with the reduced
+settings below, which the pages state under their figures; their runs are cached in each
+folder's ``cache/`` (the run store), and a set whose ``stamp`` still matches the code and
+its settings is not redrawn.
+"""
+
+from __future__ import annotations
+
+import dataclasses as dc
+import hashlib
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+GENERATED = Path(__file__).resolve().parents[1] / "_generated"
+WORKERS = 2  # worker processes of the reduced studies
+
+# The run that getting-started plots and replays (its "One plot" and "One replay").
+RUN_TASK, RUN_AMOUNT = "general-motion", 60.0
+PLOT_METHOD = "shortest-path"
+REPLAY_METHODS = ("pbvs", "shortest-path")
+REPLAY_TIMES_S = (0.0, 1.0, 2.5)  # and each run's end
+
+# The reduced studies (docs/studies/*.md say these, beside the command of the full study).
+DOMAIN = "{domain: {methods: [pbvs, shortest-path, ibvs], sampling: {poses: 50}}}"
+ROBUSTNESS = ("{robustness: {methods: [pbvs, ibvs, 2.5d], starts: [{task: "
+              "optical-axis-rotation, amounts: [90]}, {task: general-motion, amounts: [30]}]}}")
+# Of the default conditions, these (a --set would have to spell out their overrides).
+ROBUSTNESS_CONDITIONS = ["ideal", "noise 1.0 px @ 30 Hz", "latency 2 frames @ 30 Hz",
+                         "focal +5%", "principal point +10 px", "d* estimate ×0.5"]
+RENDERED = ("{rendered: {methods: [shortest-path], starts: [{task: general-motion, "
+            "amounts: [20]}, {task: y-axis-rotation, amounts: [30]}]}}")
+ARM = ("{methods: [shortest-path, ibvs, partitioned], paper_methods: [shortest-path], "
+       "tasks: [{task: optical-axis-rotation, amounts: [30, 90, 150]}, {task: general-motion, "
+       "amounts: [40]}], arm: {random_poses: 20}}")
+
+
+def _stamp(*parts: str) -> str:
+    """A hash of drake_vs's files, of these two modules and of ``parts`` (the settings)."""
+    import drake_vs
+
+    digest = hashlib.sha256()
+    here = Path(__file__).resolve().parent
+    package = Path(drake_vs.__file__).resolve().parent
+    files = [*sorted(package.rglob("*")), here / "page_figures.py", here / "page_drawings.py"]
+    for path in files:
+        if path.is_file() and path.suffix != ".pyc" and "__pycache__" not in path.parts:
+            name = path.relative_to(package if path.is_relative_to(package) else here)
+            digest.update(name.as_posix().encode() + b"\0")
+            digest.update(hashlib.sha256(path.read_bytes()).digest())
+    for part in parts:
+        digest.update(part.encode() + b"\0")
+    return digest.hexdigest()
+
+
+def _current(folder: Path, stamp: str, draw: Callable[[Path], list[Path]]) -> None:
+    """Draw the set into ``folder`` unless its stamp says it is current and its files exist;
+    the stamp lists the files it wrote."""
+    stamp_file = folder / "stamp"
+    if stamp_file.exists():
+        lines = stamp_file.read_text(encoding="utf-8").splitlines()
+        if lines and lines[0] == stamp and all((folder / name).exists() for name in lines[1:]):
+            return
+    written = draw(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    names = [str(Path(path).resolve().relative_to(folder.resolve())) for path in written]
+    stamp_file.write_text("\n".join([stamp, *names]) + "\n", encoding="utf-8")
+
+
+def _save(figure, stem: Path) -> list[Path]:
+    from drake_vs.presentation.style import save_figure
+
+    return save_figure(figure, stem)
+
+
+def draw_run_figures(folder: Path) -> list[Path]:
+    """``drake-vs plot`` of the getting-started run into ``plots/``, and stills of its
+    replay beside PBVS's."""
+    from page_drawings import replay_frames_figure
+
+    import drake_vs
+    from drake_vs.presentation.plots import write_plots
+
+    plotted = drake_vs.run_task(PLOT_METHOD, RUN_TASK, RUN_AMOUNT)
+    paths = write_plots(plotted, folder / "plots")
+    replayed = [plotted if method == PLOT_METHOD else drake_vs.run_task(method, RUN_TASK,
+                                                                        RUN_AMOUNT)
+                for method in REPLAY_METHODS]
+    return paths + _save(replay_frames_figure(replayed, list(REPLAY_TIMES_S)),
+                         folder / "replay_frames")
+
+
+def draw_drawings(folder: Path) -> list[Path]:
+    """The frames of the standard set-up and each task's start."""
+    from page_drawings import frames_figure, task_starts_figure
+
+    return _save(frames_figure(), folder / "frames") + _save(task_starts_figure(),
+                                                             folder / "task_starts")
+
+
+def _dask_study(name: str, study_file, folder: Path) -> list[Path]:
+    """The Dask study ``name`` of ``study_file`` run on a local process pool (the same runs
+    and store as on Dask), then its report and figures as ``drake-vs study`` writes them."""
+    from drake_vs.presentation.reports import report_study
+    from drake_vs.studies.domain import run_domain_study
+    from drake_vs.studies.executors import ProcessPool
+    from drake_vs.studies.robustness import run_robustness_study
+
+    section = getattr(study_file, name)
+    run = run_domain_study if name == "domain" else run_robustness_study
+    rows = run(section, results_dir=folder, dask=study_file.dask,
+               executor=ProcessPool(workers=WORKERS))
+    return report_study(name, study_file, rows, folder)
+
+
+def draw_domain(folder: Path) -> list[Path]:
+    from drake_vs.studies.kinds import study_kind
+
+    return _dask_study("domain", study_kind("domain").load(data=DOMAIN), folder)
+
+
+def robustness_study():
+    """The reduced robustness study: ROBUSTNESS under the default conditions named in
+    ROBUSTNESS_CONDITIONS."""
+    from drake_vs.studies.kinds import study_kind
+
+    study = study_kind("robustness").load(data=ROBUSTNESS)
+    chosen = [c for c in study.robustness.conditions if c.label in ROBUSTNESS_CONDITIONS]
+    if len(chosen) != len(ROBUSTNESS_CONDITIONS):
+        raise ValueError(f"page_figures: not every condition of {ROBUSTNESS_CONDITIONS} is a "
+                         "default condition of the robustness study")
+    return dc.replace(study, robustness=dc.replace(
+        study.robustness, conditions=chosen))
+
+
+def draw_robustness(folder: Path) -> list[Path]:
+    return _dask_study("robustness", robustness_study(), folder)
+
+
+def draw_rendered(folder: Path) -> list[Path]:
+    from drake_vs.studies.kinds import study_kind
+
+    return _dask_study("rendered", study_kind("rendered").load(data=RENDERED), folder)
+
+
+def draw_arm(folder: Path) -> list[Path]:
+    from drake_vs.api import run_study
+    from drake_vs.studies.benchmark import load_study
+
+    study = load_study(data=ARM)
+    return run_study("arm", dc.replace(study, workers=WORKERS), folder)
+
+
+SETS: dict[str, tuple[Callable[[Path], list[Path]], str]] = {
+    "getting-started": (draw_run_figures, f"{PLOT_METHOD} {REPLAY_METHODS} {RUN_TASK} "
+                                          f"{RUN_AMOUNT} {REPLAY_TIMES_S}"),
+    "drawings": (draw_drawings, ""),
+    "domain-study": (draw_domain, DOMAIN),
+    "robustness-study": (draw_robustness, f"{ROBUSTNESS} {ROBUSTNESS_CONDITIONS}"),
+    "rendered-study": (draw_rendered, RENDERED),
+    "arm-study": (draw_arm, ARM),
+}
+
+
+def write_page_figures() -> None:
+    """Every set of SETS into docs/_generated/<name>/, unless it is current."""
+    for name, (draw, settings) in SETS.items():
+        start = time.perf_counter()
+        _current(GENERATED / name, _stamp(name, settings), draw)
+        print(f"page_figures: {name} in {time.perf_counter() - start:.1f} s")
