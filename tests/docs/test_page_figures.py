@@ -1,0 +1,34 @@
+"""The study pages give the reduced studies that the docs build runs for their figures
+(docs/_ext/page_figures.py), so that each figure's caption names what made it."""
+
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+DOCS = Path(__file__).resolve().parents[2] / "docs"
+sys.path.insert(0, str(DOCS / "_ext"))
+
+import page_figures  # noqa: E402
+
+
+def test_the_robustness_page_gives_the_study_that_the_build_runs():
+    from pydrake.common.yaml import yaml_dump_typed
+
+    from drake_vs.studies.kinds import study_kind
+
+    page = (DOCS / "studies" / "robustness.md").read_text(encoding="utf-8")
+    (block,) = re.findall(r"^```yaml\n(robustness:\n.*?)^```", page, re.S | re.M)
+    on_page, built = study_kind("robustness").load(data=block), page_figures.robustness_study()
+    assert on_page.robustness.conditions == built.robustness.conditions
+    assert yaml_dump_typed(on_page) == yaml_dump_typed(built)  # (Drake's types have no ==)
+
+
+@pytest.mark.parametrize("page, text", [
+    ("studies/domain.md", page_figures.DOMAIN),
+    ("studies/rendered.md", page_figures.RENDERED),
+    ("studies/arm.md", page_figures.ARM),
+])
+def test_the_study_pages_give_the_command_that_the_build_runs(page: str, text: str):
+    assert f"--set '{text}'" in (DOCS / page).read_text(encoding="utf-8")
