@@ -18,7 +18,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 GENERATED = Path(__file__).resolve().parents[1] / "_generated"
-WORKERS = 2  # worker processes of the reduced studies
+# Worker processes of the reduced studies: 1 runs them in this process, which at these sizes
+# was faster than two workers on the 2-core machine (10–20 s a study against 17–27 s: a
+# worker's start, importing Drake, costs more than it saves).
+WORKERS = 1
 
 # The run that getting-started plots and replays (its "One plot" and "One replay").
 RUN_TASK, RUN_AMOUNT = "general-motion", 60.0
@@ -66,10 +69,11 @@ def _current(folder: Path, stamp: str, draw: Callable[[Path], list[Path]]) -> No
         lines = stamp_file.read_text(encoding="utf-8").splitlines()
         if lines and lines[0] == stamp and all((folder / name).exists() for name in lines[1:]):
             return
+    from drake_vs.files import write_text_atomically
+
     written = draw(folder)
-    folder.mkdir(parents=True, exist_ok=True)
     names = [str(Path(path).resolve().relative_to(folder.resolve())) for path in written]
-    stamp_file.write_text("\n".join([stamp, *names]) + "\n", encoding="utf-8")
+    write_text_atomically(stamp_file, "\n".join([stamp, *names]) + "\n")
 
 
 def _save(figure, stem: Path) -> list[Path]:
