@@ -32,3 +32,24 @@ def test_the_robustness_page_gives_the_study_that_the_build_runs():
 ])
 def test_the_study_pages_give_the_command_that_the_build_runs(page: str, text: str):
     assert f"--set '{text}'" in (DOCS / page).read_text(encoding="utf-8")
+
+
+FIGURE = re.compile(r"^```\{figure\} (\S+)", re.M)
+PAGES = sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts
+               and "_generated" not in p.parts)
+# What drake_vs_docs (docs/_ext/drake_vs_docs.py) writes into docs/_generated, beside the
+# sets of page_figures.
+OTHER_SETS = {"benchmark", "laws", "rooms.svg"}
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda page: str(page.relative_to(DOCS)))
+def test_every_generated_figure_is_one_the_build_writes(page: Path):
+    for target in FIGURE.findall(page.read_text(encoding="utf-8")):
+        path = (page.parent / target).resolve()
+        assert path.is_relative_to(page_figures.GENERATED), target  # drawn by the build
+        folder = path.relative_to(page_figures.GENERATED).parts[0]
+        assert folder in set(page_figures.SETS) | OTHER_SETS, target
+        stamp = page_figures.GENERATED / folder / "stamp"
+        if folder in page_figures.SETS and stamp.exists():  # after a build: what it wrote
+            written = stamp.read_text(encoding="utf-8").splitlines()[1:]
+            assert str(path.relative_to(stamp.parent)) in written, target
