@@ -137,8 +137,9 @@ def task_starts_figure():
         _image_panel(axis, scenario.camera, start, goal, plane, limit=720)
         spec = TASKS[task]
         plane_kind = "infinite" if spec.infinite_image_plane else "finite"
-        axis.set_title(f"{task}\n{amount:g} {'m' if spec.unit == 'm' else '°'} "
-                       f"({plane_kind} image plane)", fontsize=9)
+        amount_text = f"{amount:g} m" if spec.unit == "m" else f"{amount:g}°"
+        axis.set_title(f"{task}\n{amount_text.replace('-', '−')} ({plane_kind} image plane)",
+                       fontsize=9)
     axes[0].legend(fontsize=7, loc="lower left")
     figure.suptitle("Each task's start: the target's image from the starting camera pose and "
                     "from the goal (the box: the 1024 × 1024 image)", fontsize=10)

@@ -83,15 +83,17 @@ def _save(figure, stem: Path) -> list[Path]:
 
 
 def draw_run_figures(folder: Path) -> list[Path]:
-    """``drake-vs plot`` of the getting-started run into ``plots/``, and stills of its
-    replay beside PBVS's."""
+    """The ``overview`` of ``drake-vs plot`` of the getting-started run, as ``write_plots``
+    writes it into ``plots/`` (the one plot the page shows), and stills of its replay beside
+    PBVS's."""
     from page_drawings import replay_frames_figure
 
     import drake_vs
-    from drake_vs.presentation.plots import write_plots
+    from drake_vs.presentation.plots import overview
+    from drake_vs.presentation.style import save_figure
 
     plotted = drake_vs.run_task(PLOT_METHOD, RUN_TASK, RUN_AMOUNT)
-    paths = write_plots(plotted, folder / "plots")
+    paths = save_figure(overview(plotted), folder / "plots" / "overview", dpi=110)
     replayed = [plotted if method == PLOT_METHOD else drake_vs.run_task(method, RUN_TASK,
                                                                         RUN_AMOUNT)
                 for method in REPLAY_METHODS]
@@ -174,6 +176,7 @@ SETS: dict[str, tuple[Callable[[Path], list[Path]], str]] = {
 def write_page_figures() -> None:
     """Every set of SETS into docs/_generated/<name>/, unless it is current."""
     for name, (draw, settings) in SETS.items():
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         _current(GENERATED / name, _stamp(name, settings), draw)
-        print(f"page_figures: {name} in {time.perf_counter() - start:.1f} s")
+        print(f"page_figures: {name} in {time.perf_counter() - start:.1f} s "
+              f"({time.process_time() - cpu:.1f} s of CPU)")
