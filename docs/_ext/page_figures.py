@@ -1,9 +1,10 @@
 """The figures of the getting-started, tasks, conventions and study pages, made by the docs
 build into docs/_generated/ (``drake_vs_docs.generate`` calls ``write_page_figures``).
 
-Each set is written by what makes it for a user — ``drake-vs plot`` (``write_plots``), a
-study's run and report (``drake_vs.presentation.reports.report_study``) — or drawn by
-``page_drawings`` from the code's frames and projection. The studies run with the reduced
+Each set is written by what makes it for a user — the overview of ``drake-vs plot``
+(``drake_vs.presentation.plots``), a study's run and report
+(``drake_vs.presentation.reports.report_study``) — or drawn by ``page_drawings`` from the
+code's frames and projection. The studies run with the reduced
 settings below, which the pages state under their figures; their runs are cached in each
 folder's ``cache/`` (the run store), and a set whose ``stamp`` still matches the code and
 its settings is not redrawn.
