@@ -68,8 +68,10 @@ def rendered_report(study: RenderedStudy, rows: list[dict], figures: list[Path])
     other one."""
     starts = sum(len(s.resolved_amounts()) for s in study.starts)
     lines = ["# The rendered camera", "",
-             f"{len(study.conditions)} cameras × {starts} starting poses × "
-             f"{len(study.methods)} laws = {len(rows)} runs. Per law and camera: runs "
+             f"{style.counted(len(study.conditions), 'camera')} × "
+             f"{style.counted(starts, 'starting pose')} × "
+             f"{style.counted(len(study.methods), 'law')} = {style.counted(len(rows), 'run')}. "
+             "Per law and camera: runs "
              "converged / runs, runs that lost a dot, the median time to convergence and "
              "final position error of the converged runs, and the camera's measurement error "
              "against the true image (median and 95th percentile over the runs' frames and "

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs.presentation.style import (
+    counted,
     figure_text,
     law_cell,
     law_colour,
@@ -98,7 +99,8 @@ def domain_report(study: DomainStudy, rows: list[dict], figures: list[Path]) -> 
     sampling = study.sampling
     lines = [
         "# Convergence domain", "",
-        f"{sampling.poses} starting poses × {len(study.methods)} laws = {len(rows)} runs, on "
+        f"{counted(sampling.poses, 'starting pose')} × {counted(len(study.methods), 'law')} "
+        f"= {counted(len(rows), 'run')}, on "
         "the finite image plane. Poses, relative to the goal: the camera centre uniform in "
         f"the box {sampling.translation_min_m} … {sampling.translation_max_m} m, aimed at "
         f"the object origin, rolled by up to ±{sampling.max_roll_deg:g}° and tilted by up to "
@@ -159,8 +161,9 @@ def robustness_figures(study: RobustnessStudy, rows: list[dict], folder: Path) -
 def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Path]) -> str:
     starts = sum(len(s.resolved_amounts()) for s in study.starts)
     lines = ["# Robustness", "",
-             f"{len(study.conditions)} camera conditions × {starts} starting poses (the "
-             f"benchmark's tasks) × {len(study.methods)} laws = {len(rows)} runs. Each cell: "
+             f"{counted(len(study.conditions), 'camera condition')} × "
+             f"{counted(starts, 'starting pose')} (the benchmark's tasks) × "
+             f"{counted(len(study.methods), 'law')} = {counted(len(rows), 'run')}. Each cell: "
              "runs converged / runs, median time to convergence (s).", "",
              "| condition | " + " | ".join(law_cell(m) for m in study.methods) + " |",
              "|---" * (len(study.methods) + 1) + "|"]

@@ -133,3 +133,8 @@ def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
             paths.append(path)
     plt.close(figure)
     return paths
+
+
+def counted(number: int, noun: str) -> str:
+    """"1 law", "3 laws": a count and its noun (a regular plural)."""
+    return f"{number} {noun}" + ("" if number == 1 else "s")

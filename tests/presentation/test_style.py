@@ -106,3 +106,8 @@ def test_save_figure_writes_the_same_bytes_atomically(tmp_path):
         assert one.read_bytes() == other.read_bytes()
     assert law_colour("ibvs") in first[1].read_text()
     assert not [p for p in tmp_path.rglob("*") if p.name.startswith(".")]
+
+
+def test_a_count_of_one_is_singular():
+    assert [style.counted(n, "law") for n in (0, 1, 2)] == ["0 laws", "1 law", "2 laws"]
+    assert style.counted(1, "starting pose") == "1 starting pose"
