@@ -28,6 +28,7 @@ WORKERS = 1
 RUN_TASK, RUN_AMOUNT = "general-motion", 60.0
 PLOT_METHOD = "shortest-path"
 REPLAY_METHODS = ("pbvs", "shortest-path")
+COMPARED_METHODS = ("pbvs", "shortest-path", "ibvs")  # its plot of several laws
 REPLAY_TIMES_S = (0.0, 1.0, 2.5)  # and each run's end
 
 # The reduced studies (docs/studies/*.md say these, beside the command of the full study).
@@ -85,21 +86,22 @@ def _save(figure, stem: Path) -> list[Path]:
 
 def draw_run_figures(folder: Path) -> list[Path]:
     """The ``overview`` of ``drake-vs plot`` of the getting-started run, as ``write_plots``
-    writes it into ``plots/`` (the one plot the page shows), and stills of its replay beside
-    PBVS's."""
+    writes it into ``plots/`` (the one plot the page shows), the ``comparison`` of its plot
+    of several laws, and stills of its replay beside PBVS's."""
     from page_drawings import replay_frames_figure
 
     import drake_vs
+    from drake_vs.presentation.comparison_plots import comparison
     from drake_vs.presentation.plots import overview
     from drake_vs.presentation.style import save_figure
 
-    plotted = drake_vs.run_task(PLOT_METHOD, RUN_TASK, RUN_AMOUNT)
-    paths = save_figure(overview(plotted), folder / "plots" / "overview", dpi=110)
-    replayed = [plotted if method == PLOT_METHOD else drake_vs.run_task(method, RUN_TASK,
-                                                                        RUN_AMOUNT)
-                for method in REPLAY_METHODS]
-    return paths + _save(replay_frames_figure(replayed, list(REPLAY_TIMES_S)),
-                         folder / "replay_frames")
+    runs = {method: drake_vs.run_task(method, RUN_TASK, RUN_AMOUNT)
+            for method in dict.fromkeys((PLOT_METHOD, *REPLAY_METHODS, *COMPARED_METHODS))}
+    paths = save_figure(overview(runs[PLOT_METHOD]), folder / "plots" / "overview", dpi=110)
+    paths += save_figure(comparison([runs[method] for method in COMPARED_METHODS]),
+                         folder / "plots" / "comparison", dpi=110)
+    return paths + _save(replay_frames_figure([runs[method] for method in REPLAY_METHODS],
+                                              list(REPLAY_TIMES_S)), folder / "replay_frames")
 
 
 def draw_drawings(folder: Path) -> list[Path]:
@@ -165,7 +167,7 @@ def draw_arm(folder: Path) -> list[Path]:
 
 SETS: dict[str, tuple[Callable[[Path], list[Path]], str]] = {
     "getting-started": (draw_run_figures, f"{PLOT_METHOD} {REPLAY_METHODS} {RUN_TASK} "
-                                          f"{RUN_AMOUNT} {REPLAY_TIMES_S}"),
+                                          f"{RUN_AMOUNT} {REPLAY_TIMES_S} {COMPARED_METHODS}"),
     "drawings": (draw_drawings, ""),
     "domain-study": (draw_domain, DOMAIN),
     "robustness-study": (draw_robustness, f"{ROBUSTNESS} {ROBUSTNESS_CONDITIONS}"),
