@@ -13,6 +13,10 @@ it to stop with ``request_stop``, and the run's monitor calls ``raise_if_stop_re
 at every step, so the run ends before the program does (a program that ends while VTK
 renders in another thread aborts). A study's watchdog stops a run in this process the same
 way (drake_vs.studies.watchdog.watching).
+
+What must not be cut short (a cluster's start or close, ending a pool, waiting for the
+rendering thread) runs in ``ctrl_c_held``: a Ctrl-C then takes effect as the block ends, so
+none is lost at any moment of a command (docs/command-line.md#exit-status-and-errors).
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from typing import Any
 from drake_vs.errors import ConfigError
 
 _received = 0  # SIGINTs received while counting_ctrl_c was active
+_held = 0  # SIGINTs held back by ctrl_c_held blocks
 _stop = threading.Event()
 _stop_error: BaseException | None = None  # what raise_if_stop_requested raises (None: Ctrl-C)
 
@@ -55,18 +60,51 @@ def counting_ctrl_c() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
+def _hold(signum, frame) -> None:
+    global _held
+    _held += 1
+
+
 @contextlib.contextmanager
-def sigint_ignored() -> Iterator[None]:
-    """Ctrl-C ignored in this block (in the main thread): processes started in it begin with
-    it ignored, and a wait in it is not cut short."""
+def ctrl_c_held(*, starts_processes: bool = False) -> Iterator[None]:
+    """A Ctrl-C during the block (in the main thread) takes effect as it ends, as a
+    ``KeyboardInterrupt`` (one instead of an exception the block raises): a wait in it is not
+    cut short, and no Ctrl-C is lost. SIGINT is blocked meanwhile, so the threads started in
+    the block, and the processes that they or it start, begin with it blocked: never
+    interrupted (a process also ignores it as soon as it can, e.g. a study's workers).
+
+    Args:
+        starts_processes: the block starts processes through multiprocessing, whose
+            resource tracker is then started first (starting it unblocks SIGINT in the
+            thread that starts it, and in every thread and process started from that one).
+    """
     if not _in_main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if starts_processes:
+        from multiprocessing import resource_tracker
+
+        resource_tracker.ensure_running()
+    previous = signal.getsignal(signal.SIGINT)
+    holding = callable(previous)  # an ignored Ctrl-C stays ignored
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    if holding:  # one taken by another thread (it is blocked in this one only) is counted
+        signal.signal(signal.SIGINT, _hold)
+    before = _held
     try:
         yield
+    except KeyboardInterrupt:
+        raise
+    except BaseException:
+        if _held > before:
+            raise KeyboardInterrupt from None  # the user's Ctrl-C wins
+        raise
     finally:
-        signal.signal(signal.SIGINT, previous)
+        if holding:
+            signal.signal(signal.SIGINT, previous)
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # a pending one arrives now
+    if _held > before:
+        raise KeyboardInterrupt
 
 
 def ctrl_c_count() -> int:
@@ -82,7 +120,7 @@ def is_ctrl_c(since: int) -> bool:
     handler = signal.getsignal(signal.SIGINT)
     if handler is _count_then_interrupt:  # installed only while counting_ctrl_c is active
         return _received > since
-    return handler is not signal.SIG_IGN
+    return handler not in (signal.SIG_IGN, _hold)  # held: none raises in the block
 
 
 def raised_by_code(error: BaseException, since: int) -> bool:

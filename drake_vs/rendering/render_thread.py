@@ -6,7 +6,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from drake_vs.interrupts import clear_stop, request_stop, sigint_ignored
+from drake_vs.interrupts import clear_stop, ctrl_c_held, request_stop
 
 
 class _RenderThread:
@@ -54,9 +54,9 @@ class _RenderThread:
 
 def _wait_for_the_call(ended: threading.Event) -> None:
     """Stop the call in the rendering thread and wait for it to end, further Ctrl-Cs
-    ignored: a program that ends while VTK renders in another thread aborts. (An event, not
+    held: a program that ends while VTK renders in another thread aborts. (An event, not
     the result queue: the Ctrl-C may have come just after the result was taken.)"""
-    with sigint_ignored():
+    with ctrl_c_held():
         request_stop()
         try:
             ended.wait()

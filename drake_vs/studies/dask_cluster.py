@@ -25,7 +25,7 @@ from distributed.comm.addressing import parse_host_port
 from distributed.scheduler import KilledWorker
 
 from drake_vs.errors import ConfigError
-from drake_vs.interrupts import sigint_ignored
+from drake_vs.interrupts import ctrl_c_held
 from drake_vs.studies.dask_logs import quiet_cancel_race, quiet_closed_scheduler
 from drake_vs.studies.executors import Job, Result, run_batch
 from drake_vs.studies.watchdog import (
@@ -154,7 +154,8 @@ class IgnoreInterrupts(WorkerPlugin):
 
 def connect(config: DaskConfig) -> Client:
     """A Dask client: to ``config.scheduler``, or to a new LocalCluster (MEMORY_POLICY)
-    whose processes ignore Ctrl-C (the study closes the cluster on one).
+    whose processes never see Ctrl-C (the study closes the cluster on one; one during the
+    cluster's start takes effect once it has started, and closes it).
 
     Raises:
         ConfigError: for an invalid config, or a scheduler that does not answer in time.
@@ -163,23 +164,7 @@ def connect(config: DaskConfig) -> Client:
     quiet_cancel_race()
     timeout = f"{config.connect_timeout_s}s"
     if config.scheduler is None:
-        # Each nanny reads its terminate fraction once, when it is made (here); each worker
-        # process applies ``config`` at every start, restarts included. (A bare
-        # dask.config.set would not last: a nanny's copy of the configuration shares its
-        # nested dicts with this process's, which the set restores on leaving.)
-        with dask.config.set(MEMORY_POLICY), sigint_ignored():
-            cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
-                                   threads_per_worker=1, processes=True, host="127.0.0.1",
-                                   dashboard_address=None, silence_logs=logging.ERROR,
-                                   memory_limit=config.worker_memory_limit,
-                                   config=dict(MEMORY_POLICY))
-            try:
-                client = Client(cluster, timeout=timeout)
-                client.register_plugin(IgnoreInterrupts())
-            except BaseException:
-                cluster.close()
-                raise
-        return client
+        return _local_client(config, timeout)
     try:
         return Client(config.scheduler, timeout=timeout)
     except (OSError, TimeoutError) as error:
@@ -188,6 +173,36 @@ def connect(config: DaskConfig) -> Client:
     except Exception as error:  # distributed refused the address (its scheme, TLS, ...)
         detail = " ".join(str(error).split()) or type(error).__name__
         raise ConfigError(f"dask.scheduler {config.scheduler!r}: {detail}") from None
+
+
+def _local_client(config: DaskConfig, timeout: str) -> Client:
+    """A client of a new LocalCluster; on an error or Ctrl-C as it starts, none is left."""
+    cluster = client = None
+    try:
+        # Each nanny reads its terminate fraction once, when it is made (here); each worker
+        # process applies ``config`` at every start, restarts included. (A bare
+        # dask.config.set would not last: a nanny's copy of the configuration shares its
+        # nested dicts with this process's, which the set restores on leaving.)
+        with dask.config.set(MEMORY_POLICY), ctrl_c_held(starts_processes=True):
+            cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
+                                   threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address=None, silence_logs=logging.ERROR,
+                                   memory_limit=config.worker_memory_limit,
+                                   config=dict(MEMORY_POLICY))
+            client = Client(cluster, timeout=timeout)
+            client.register_plugin(IgnoreInterrupts())
+    except BaseException:
+        close(client, cluster)
+        raise
+    return client
+
+
+def close(client: Client | None, cluster: LocalCluster | None) -> None:
+    """Close a client and the cluster it was made for (a Ctrl-C meanwhile held)."""
+    with ctrl_c_held():
+        for closing in (client, cluster):
+            if closing is not None:
+                closing.close()
 
 
 def gib(size: float) -> str:
@@ -243,11 +258,11 @@ class DaskExecutor:
         return self.config.batch_size
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
-        client = self.client or connect(self.config)
-        watchdog = Watchdog(self.config.stall(), diagnose=lambda: dask_diagnosis(
-            client, self.config), **({"warn": self.warn} if self.warn else {}))
-        pending = set()
-        try:
+        client, pending = self.client, set()
+        try:  # from the cluster's start: a Ctrl-C at any moment closes it
+            client = client or connect(self.config)
+            watchdog = Watchdog(self.config.stall(), diagnose=lambda: dask_diagnosis(
+                client, self.config), **({"warn": self.warn} if self.warn else {}))
             pending = set(client.map(run_batch, work, pure=False))
             while pending:
                 try:
@@ -262,26 +277,22 @@ class DaskExecutor:
                     on_batch(result(future))
         except BaseException:
             if self.client is not None:  # the batches not finished are dropped
-                with sigint_ignored():
+                with ctrl_c_held():
                     client.cancel(list(pending))
             raise
         finally:
-            if self.client is None:
-                with sigint_ignored():
-                    cluster = getattr(client, "cluster", None)
-                    client.close()
-                    if cluster is not None:
-                        cluster.close()
+            if self.client is None and client is not None:
+                close(client, getattr(client, "cluster", None))
 
 
 def result(future) -> list[Result]:
     """A batch's results; ``StudyStoppedError`` when Dask gave the batch up."""
+    kept = "the runs stored so far are kept and a new start resumes"
     try:
         return future.result()
     except KilledWorker:
-        raise StudyStoppedError("a batch of runs ended every worker that ran it (out of memory?): "
-                           "raise dask.worker_memory_limit; the runs stored so far are kept "
-                           "and a new start resumes") from None
+        raise StudyStoppedError("a batch of runs ended every worker that ran it (out of "
+                                f"memory?): raise dask.worker_memory_limit; {kept}") from None
     except CancelledError:
-        raise StudyStoppedError("the scheduler dropped the study's batches (restarted or lost); "
-                           "the runs stored so far are kept and a new start resumes") from None
+        raise StudyStoppedError("the scheduler dropped the study's batches (restarted or "
+                                f"lost); {kept}") from None

@@ -27,7 +27,7 @@ from tqdm import tqdm
 
 from drake_vs.errors import ConfigError
 from drake_vs.files import check_writable_folder
-from drake_vs.interrupts import sigint_ignored
+from drake_vs.interrupts import ctrl_c_held
 from drake_vs.loop.checks import check_scenario
 from drake_vs.loop.diagram import check_buildable
 from drake_vs.simulation.simulate import run
@@ -147,7 +147,7 @@ class ProcessPool:
                                    initializer=die_with_parent, initargs=(os.getpid(),))
         watchdog = Watchdog(self.stall, diagnose=lambda: pool_diagnosis(pool))
         try:
-            with sigint_ignored():  # the workers start with Ctrl-C ignored
+            with ctrl_c_held(starts_processes=True):  # workers never see Ctrl-C
                 pending = {pool.submit(run_batch, batch) for batch in work}
             workers = list((getattr(pool, "_processes", None) or {}).values())
             while pending:
@@ -158,6 +158,7 @@ class ProcessPool:
                 for future in done:
                     watchdog.finished()
                     on_batch(future.result())
+            pool.shutdown()  # a Ctrl-C while the workers end ends them at once
         except BrokenProcessPool:
             end_pool(pool)
             raise StudyStoppedError(f"{how_a_worker_ended(workers)}; the runs stored so far "
@@ -166,7 +167,6 @@ class ProcessPool:
             with contextlib.suppress(Exception):  # the error being raised is the one to report
                 end_pool(pool)
             raise
-        pool.shutdown()
 
 
 def how_a_worker_ended(workers: list) -> str:
@@ -192,7 +192,7 @@ def how_a_worker_ended(workers: list) -> str:
 
 def end_pool(pool: ProcessPoolExecutor) -> None:
     """Drop the batches not begun and kill the workers, without waiting for them."""
-    with sigint_ignored():
+    with ctrl_c_held():
         processes = list((getattr(pool, "_processes", None) or {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
         for process in processes:
