@@ -182,13 +182,15 @@ def _local_client(config: DaskConfig, timeout: str) -> Client:
         # Each nanny reads its terminate fraction once, when it is made (here); each worker
         # process applies ``config`` at every start, restarts included. (A bare
         # dask.config.set would not last: a nanny's copy of the configuration shares its
-        # nested dicts with this process's, which the set restores on leaving.)
+        # nested dicts with this process's, which the set restores on leaving.) The HTTP
+        # server takes a free port: a busy 8787 would add a warning on stderr.
         with dask.config.set(MEMORY_POLICY), ctrl_c_held(starts_processes=True):
             cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
                                    threads_per_worker=1, processes=True, host="127.0.0.1",
                                    dashboard_address=None, silence_logs=logging.ERROR,
                                    memory_limit=config.worker_memory_limit,
-                                   config=dict(MEMORY_POLICY))
+                                   config=dict(MEMORY_POLICY),
+                                   scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
             client = Client(cluster, timeout=timeout)
             client.register_plugin(IgnoreInterrupts())
     except BaseException:
