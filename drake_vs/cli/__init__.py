@@ -1,29 +1,62 @@
 """The ``drake-vs`` command line: a thin front end over the library (docs/command-line.md).
 
 ``main`` parses the arguments (``drake_vs.cli.arguments``), runs the command
-(``drake_vs.cli.commands``) and turns an error into one line and an exit status.
+(``drake_vs.cli.commands``) and turns an error into one line and an exit status;
+``command_line``, the program, also ends the process so that a Ctrl-C at its very end is
+one too. Importing this module loads nothing else, so that a Ctrl-C as the program starts
+finds ``main`` already catching it.
 """
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import os
+import signal
 import sys
+import threading
+from typing import TYPE_CHECKING
 
-from drake_vs.cli import commands
-from drake_vs.cli.arguments import parser
-from drake_vs.errors import ConfigError, RenderError, raised_while_interrupted
+if TYPE_CHECKING:  # argparse is imported where the arguments are parsed
+    import argparse
+    from collections.abc import Callable
+    from typing import NoReturn
 
-__all__ = ["main", "parser"]
+__all__ = ["command_line", "main", "parser"]
+
+INTERRUPTED = "drake-vs: interrupted"
+
+
+def _command(name: str) -> Callable[[argparse.Namespace], int]:
+    def command(args: argparse.Namespace) -> int:
+        from drake_vs.interrupts import ctrl_c_held
+
+        with ctrl_c_held():  # a Ctrl-C in pydrake's C++ start-up would print a traceback
+            import pydrake.common  # noqa: F401 (every command needs it)
+        from drake_vs.cli import commands
+
+        return getattr(commands, f"{name}_command")(args)
+    return command
+
 
 # Each command's name → the function that runs it (its exit status).
-COMMANDS = {name: getattr(commands, f"{name}_command") for name in (
+COMMANDS = {name: _command(name) for name in (
     "run", "diagrams", "showcase", "reproduce", "experiment", "study", "plot", "replay",
     "laws")}
+
+
+def parser() -> argparse.ArgumentParser:
+    """The argument parser (drake_vs.cli.arguments.parser)."""
+    from drake_vs.cli.arguments import parser as make
+
+    return make()
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input, 130 for Ctrl-C)."""
     try:
+        from drake_vs.errors import ConfigError, RenderError, raised_while_interrupted
+
         args = parser().parse_args(argv)
         command = COMMANDS[args.command]
         try:
@@ -39,9 +72,32 @@ def main(argv: list[str] | None = None) -> int:
                 return 2
             raise
     except KeyboardInterrupt:  # every file is written atomically: nothing is half-written
-        import signal
-
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C while this ends
-        print("drake-vs: interrupted", file=sys.stderr)
+        print(INTERRUPTED, file=sys.stderr)
         return 130
 
+
+def command_line() -> NoReturn:
+    """The ``drake-vs`` program: ``main``, then the end of the process as Python's would
+    (its threads joined, its exit functions run, its output flushed), a Ctrl-C meanwhile
+    counted, and ``os._exit``: past the point where Python's own end would leave Ctrl-C to
+    kill the process (or print a traceback), a Ctrl-C still ends it as interrupted."""
+    received = []
+    try:
+        status = main()
+        if callable(signal.getsignal(signal.SIGINT)):  # not ignored (as it is after one)
+            signal.signal(signal.SIGINT, lambda *_: received.append(True))
+    except KeyboardInterrupt:  # one that came as main returned
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        print(INTERRUPTED, file=sys.stderr)
+        status = 130
+    threading._shutdown()  # as Python's end does first: wait for the threads not daemons
+    atexit._run_exitfuncs()
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})  # none counted after this
+    if received and status != 130:
+        print(INTERRUPTED, file=sys.stderr)
+        status = 130
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):  # a reader gone, a stream closed
+            stream.flush()
+    os._exit(status)

@@ -1,7 +1,5 @@
 """``python -m drake_vs.cli``: the ``drake-vs`` command."""
 
-import sys
+from drake_vs.cli import command_line
 
-from drake_vs.cli import main
-
-sys.exit(main())
+command_line()
