@@ -12,7 +12,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import psutil
@@ -62,20 +62,31 @@ def sigint_as_in_a_terminal() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def running(command: list[str], out: Path) -> subprocess.Popen:
-    """The command, once two of its workers run and a run is stored."""
+def started(argv: list[str], until: Callable[[subprocess.Popen], bool],
+            environment: dict[str, str] | None = None) -> subprocess.Popen:
+    """``drake-vs argv…`` in a session of its own, once ``until(process)`` holds."""
     with sigint_as_in_a_terminal():
-        process = subprocess.Popen([sys.executable, "-m", "drake_vs.cli", *command,
-                                    "--out", str(out)], cwd=ROOT, stdout=subprocess.PIPE,
+        process = subprocess.Popen([sys.executable, "-m", "drake_vs.cli", *argv], cwd=ROOT,
+                                   env=environment, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, start_new_session=True)
-    deadline = time.monotonic() + 600  # a guard: the wait ends at the stored run
+    deadline = time.monotonic() + 600  # a guard: the wait ends at the event
     while time.monotonic() < deadline:
-        if len(session(process.pid)) >= 2 and list(out.rglob("cache/*.json")):
+        if until(process):
             return process
         assert process.poll() is None, process.communicate()
-        time.sleep(0.1)
+        time.sleep(0.02)
     process.kill()
-    raise AssertionError("the study stored no run")
+    raise AssertionError("the moment to interrupt did not come")
+
+
+def stored(out: Path) -> bool:
+    return bool(list(out.rglob("cache/*.json")))
+
+
+def running(command: list[str], out: Path) -> subprocess.Popen:
+    """The command, once two of its workers run and a run is stored."""
+    return started([*command, "--out", str(out)],
+                   lambda process: stored(out) and len(session(process.pid)) >= 2)
 
 
 def left_behind(leader: int) -> list[psutil.Process]:
@@ -181,3 +192,99 @@ def test_ctrl_c_ends_a_run_with_one_line(tmp_path, settings, delay_s):
     assert ended.returncode == 130, ended.stderr
     assert ended.stderr.splitlines() == ["drake-vs: interrupted"]
     assert ended.stdout == ""
+
+
+def interrupted(process: subprocess.Popen) -> tuple[str, str]:
+    """Ctrl-C to ``process``'s session; (stdout, stderr) once it has ended with one line and
+    status 130, leaving no process behind."""
+    os.killpg(process.pid, signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=600)
+    assert process.returncode == 130, stderr.decode()
+    assert stderr.decode().splitlines() == ["drake-vs: interrupted"]
+    assert left_behind(process.pid) == []
+    return stdout.decode(), stderr.decode()
+
+
+def loaded(process: subprocess.Popen, library: str) -> bool:
+    """Whether ``process`` has mapped a shared library whose name starts with ``library``."""
+    try:
+        maps = Path(f"/proc/{process.pid}/maps").read_text()
+    except OSError:
+        return False
+    return f"/{library}" in maps
+
+
+def starting_workers(process: subprocess.Popen) -> bool:
+    """Whether a worker process (multiprocessing's spawn) has started in the session."""
+    return any("spawn_main" in " ".join(worker.cmdline()) for worker in session(process.pid))
+
+
+SMALL_DASK = [COMMANDS["dask"][0], COMMANDS["dask"][1],
+              COMMANDS["dask"][2].replace("poses: 100", "poses: 10")]
+# A Dask study's moments, each an event: pydrake loading (before any process of the
+# cluster), the cluster's worker processes starting (no run stored yet), the cluster
+# closing (every run stored, no table yet), the report's figures being drawn (the table
+# is written).
+STUDY_MOMENTS = {
+    "importing": (COMMANDS["dask"], lambda process, out: loaded(process, "libdrake.so")),
+    "cluster-start": (COMMANDS["dask"], lambda process, out: starting_workers(process)),
+    "cluster-close": (SMALL_DASK, lambda process, out: len(list(
+        out.rglob("cache/*.json"))) == 20),
+    "report": (SMALL_DASK, lambda process, out: (out / "domain" / "runs.csv").exists()),
+}
+
+
+@pytest.mark.parametrize("moment", STUDY_MOMENTS)
+def test_ctrl_c_ends_a_dask_study_at_each_moment(tmp_path, moment):
+    command, event = STUDY_MOMENTS[moment]
+    process = started([*command, "--out", str(tmp_path)], lambda p: event(p, tmp_path))
+    if moment in ("importing", "cluster-start"):  # the moment was not missed
+        assert not stored(tmp_path)
+        assert moment != "importing" or not session(process.pid)
+    interrupted(process)
+    assert not [path for path in tmp_path.rglob(".*") if path.is_file()]
+    for path in tmp_path.rglob("*.json"):
+        json.loads(path.read_text())
+    table, report = tmp_path / "domain" / "runs.csv", tmp_path / "domain" / "REPORT.md"
+    assert not report.exists()  # each moment comes before the report's end
+    assert moment != "cluster-close" or not table.exists()
+
+
+RENDERED = ["run", "--method", "pbvs", "--task", "general-motion", "--amount", "30",
+            "--set", "{sensor: {rendered: true}}"]
+
+
+def test_ctrl_c_ends_a_rendered_run_as_its_renderer_starts():
+    # EGL is loaded as the renderer makes its context, before the run's first step.
+    process = started(RENDERED, lambda p: loaded(p, "libEGL"))
+    stdout, _ = interrupted(process)
+    assert stdout == ""
+
+
+ENDING = {
+    "run": ["run", "--method", "support.waits_at_the_end:WaitsAtTheEnd", "--task",
+            "optical-axis-rotation", "--amount", "90"],
+    "dask": ["study", "--set", "{domain: {methods: [support.waits_at_the_end:WaitsAtTheEnd], "
+             "sampling: {poses: 4}}, dask: {workers: 1, batch_size: 2}}"],
+}
+
+
+@pytest.mark.parametrize("where", ENDING)
+def test_ctrl_c_as_a_command_ends_still_ends_it_as_interrupted(tmp_path, where):
+    # The command has done its work and main has returned: the process is ending.
+    ending, sent = tmp_path / "ending", tmp_path / "sent"
+    environment = dict(os.environ, DRAKE_VS_TEST_ENDING=str(ending),
+                       DRAKE_VS_TEST_SENT=str(sent),
+                       PYTHONPATH=os.pathsep.join([str(ROOT / "tests"),
+                                                   os.environ.get("PYTHONPATH", "")]))
+    out = tmp_path / "out"
+    argv = ENDING[where] + (["--out", str(out)] if where == "dask" else [])
+    process = started(argv, lambda p: ending.exists(), environment)
+    os.killpg(process.pid, signal.SIGINT)
+    sent.touch()
+    stdout, stderr = process.communicate(timeout=600)
+    assert process.returncode == 130, stderr.decode()
+    assert stderr.decode().splitlines() == ["drake-vs: interrupted"]
+    assert left_behind(process.pid) == []
+    done = "termination " if where == "run" else str(out / "domain" / "REPORT.md")
+    assert done in stdout.decode()  # its work was done
