@@ -12,6 +12,15 @@ import pytest
 from drake_vs.interrupts import ctrl_c_held
 
 
+@pytest.fixture(autouse=True)
+def ctrl_c_raises():
+    """Python's own Ctrl-C handler in each test, whatever the test runner (started in the
+    background) or an earlier interrupted ``main`` (which ignores a second one) left."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def test_a_ctrl_c_in_the_block_is_raised_as_it_ends():
     after_the_signal = []
     with pytest.raises(KeyboardInterrupt), ctrl_c_held():
