@@ -3,8 +3,8 @@
 ``main`` parses the arguments (``drake_vs.cli.arguments``), runs the command
 (``drake_vs.cli.commands``) and turns an error into one line and an exit status;
 ``command_line``, the program, also ends the process so that a Ctrl-C at its very end is
-one too. Importing this module loads nothing else, so that a Ctrl-C as the program starts
-finds ``main`` already catching it.
+one too. Importing this module loads no other module of the package (a few of Python's
+own), so that a Ctrl-C as the program starts finds ``main`` already catching it.
 """
 
 from __future__ import annotations
@@ -91,6 +91,8 @@ def command_line() -> NoReturn:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
         print(INTERRUPTED, file=sys.stderr)
         status = 130
+    except SystemExit as exiting:  # argparse's: --help, --version, a bad argument
+        status = exiting.code if isinstance(exiting.code, int) else int(exiting.code is not None)
     threading._shutdown()  # as Python's end does first: wait for the threads not daemons
     atexit._run_exitfuncs()
     signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})  # none counted after this
