@@ -5,6 +5,8 @@ import os
 import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -21,19 +23,48 @@ def ctrl_c_raises():
     signal.signal(signal.SIGINT, previous)
 
 
+def ctrl_c_to_this_thread() -> None:
+    """A SIGINT to this (the main) thread, as a terminal's Ctrl-C reaches a program whose only
+    thread it is. (One sent to the process may be taken by another thread the test runner
+    has, and its Python handler then runs a moment later, after the block: the same Ctrl-C,
+    raised where the test no longer looks.)"""
+    signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
+
+
 def test_a_ctrl_c_in_the_block_is_raised_as_it_ends():
     after_the_signal = []
     with pytest.raises(KeyboardInterrupt), ctrl_c_held():
-        os.kill(os.getpid(), signal.SIGINT)
+        ctrl_c_to_this_thread()
         after_the_signal.append(sum(range(10_000)))  # the block goes on
     assert after_the_signal == [sum(range(10_000))]
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, [])
 
 
+def test_a_ctrl_c_that_another_thread_takes_is_counted_and_raised_as_the_block_ends():
+    # A thread started before the block does not block SIGINT, so a Ctrl-C sent to the
+    # process may be delivered to it: the block's handler counts it in the main thread.
+    from drake_vs import interrupts
+
+    release = threading.Event()
+    other = threading.Thread(target=release.wait)
+    other.start()
+    try:
+        with pytest.raises(KeyboardInterrupt), ctrl_c_held():
+            before = interrupts._held
+            signal.pthread_kill(other.ident, signal.SIGINT)
+            deadline = time.monotonic() + 600  # a guard: the wait ends when it is counted
+            while interrupts._held == before and time.monotonic() < deadline:
+                time.sleep(0.001)
+            assert interrupts._held == before + 1
+    finally:
+        release.set()
+        other.join()
+
+
 def test_a_ctrl_c_wins_over_an_error_of_the_block():
     with pytest.raises(KeyboardInterrupt) as raised, ctrl_c_held():
-        os.kill(os.getpid(), signal.SIGINT)
+        ctrl_c_to_this_thread()
         raise ValueError("a clean-up that failed")
     assert isinstance(raised.value.__context__, ValueError)
 
