@@ -37,9 +37,10 @@ def test_the_study_pages_give_the_command_that_the_build_runs(page: str, text: s
 FIGURE = re.compile(r"^```\{figure\} (\S+)", re.M)
 PAGES = sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts
                and "_generated" not in p.parts)
-# What drake_vs_docs (docs/_ext/drake_vs_docs.py) writes into docs/_generated, beside the
+# What drake_vs_docs (docs/_ext/drake_vs_docs.py) and tutorial_figures (the tutorial's
+# pages' own figures, tests/docs/test_tutorial.py) write into docs/_generated, beside the
 # sets of page_figures.
-OTHER_SETS = {"benchmark", "laws", "rooms.svg"}
+OTHER_SETS = {"benchmark", "laws", "rooms.svg", "tutorial"}
 
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda page: str(page.relative_to(DOCS)))
