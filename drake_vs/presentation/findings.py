@@ -250,15 +250,18 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
         "no feature left the image" if kept else "a feature left the image",
         _verdict(kept)))
     if trajectories and {"pbvs", "shortest-path", "deguchi"} <= set(trajectories):
-        offset_px = {m: float(np.nanmax(np.abs(trajectories[m]["image_points"]
-                                               - IMAGE_CENTRE_PX))) for m in trajectories}
+        # The largest distance of a feature from the image centre: max_feature_excursion_px
+        # (docs/metrics.md) of the trajectory run.
+        offset_px = {m: float(np.nanmax(np.linalg.norm(
+            trajectories[m]["image_points"].reshape(len(trajectories[m]["image_points"]), -1, 2)
+            - IMAGE_CENTRE_PX, axis=2))) for m in trajectories}
         similar = (abs(offset_px["shortest-path"] - offset_px["deguchi"])
                    < 0.25 * offset_px["deguchi"])
         pbvs_widest = offset_px["pbvs"] > max(offset_px["shortest-path"], offset_px["deguchi"])
         findings.append(Finding(
             "7", "Image trajectories: shortest path and Deguchi are similar; PBVS shows the "
             "visibility problem.",
-            "largest offset from the image centre: " + ", ".join(
+            "largest distance of a feature from the image centre: " + ", ".join(
                 f"{law_name(m)} {v:.0f} px" for m, v in offset_px.items()),
             _verdict(similar and pbvs_widest)))
     return findings

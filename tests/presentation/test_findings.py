@@ -281,10 +281,11 @@ def test_a_feature_lost_by_deguchi():
 
 
 def trajectories(offsets: dict[str, float]) -> dict[str, dict[str, np.ndarray]]:
-    """Two steps of two points per law; the farthest coordinate ``offset`` px from 512,
-    below it on one axis."""
+    """Two steps of two points per law; the farthest point ``offset`` px from the centre
+    (512, 512), the others nearer on both axes (89 px: not a per-axis maximum)."""
     return {m: {"image_points": np.array([[512.0, 512.0, 600.0, 500.0],
-                                          [512.0 - offset, 530.0, 512.0, 512.0]])}
+                                          [512.0 - offset * 0.6, 512.0 + offset * 0.8,
+                                           512.0, 512.0]])}
             for m, offset in offsets.items()}
 
 
@@ -298,7 +299,8 @@ def trajectories(offsets: dict[str, float]) -> dict[str, dict[str, np.ndarray]]:
 def test_image_trajectories(offsets, agrees):
     found = finding(general_rows(), "Image trajectories", trajectories(offsets))
     assert (found.figure, found.agrees) == ("7", agrees)
-    assert found.measured == ("largest offset from the image centre: " + ", ".join(
+    assert found.measured == ("largest distance of a feature from the image centre: "
+                              + ", ".join(
         f"{name} {offsets[m]:.0f} px" for name, m in
         (("PBVS", "pbvs"), (SP, "shortest-path"), (DEG, "deguchi"))))
 
