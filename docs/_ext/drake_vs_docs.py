@@ -58,13 +58,6 @@ def write_rooms_figure() -> None:
     _write(GENERATED / "rooms.svg", drawn.stdout)
 
 
-def write_benchmark() -> None:
-    from drake_vs.api import reproduce
-    from drake_vs.studies.benchmark import load_study
-
-    reproduce(load_study(data="{arm: null}"), GENERATED / "benchmark")
-
-
 def write_law_galleries() -> None:
     import io
 
@@ -95,8 +88,7 @@ def generate(app) -> None:
     write_systems_table()
     write_rooms_figure()
     write_law_galleries()
-    write_benchmark()
-    write_page_figures()
+    write_page_figures()  # the benchmark's too
     print(f"drake_vs_docs: generated docs/_generated in {time.perf_counter() - start:.1f} s")
 
 

@@ -1,8 +1,9 @@
-"""The figures of the getting-started, tasks, conventions and study pages, made by the docs
-build into docs/_generated/ (``drake_vs_docs.generate`` calls ``write_page_figures``).
+"""The figures of the getting-started, tasks, conventions, benchmark and study pages, made
+by the docs build into docs/_generated/ (``drake_vs_docs.generate`` calls
+``write_page_figures``).
 
 Each set is written by what makes it for a user — the overview of ``drake-vs plot``
-(``drake_vs.presentation.plots``), a study's run and report
+(``drake_vs.presentation.plots``), ``drake-vs reproduce``, a study's run and report
 (``drake_vs.presentation.reports.report_study``) — or drawn by ``page_drawings`` from the
 code's frames and projection. The studies run with the reduced
 settings below, which the pages state under their figures; their runs are cached in each
@@ -31,6 +32,9 @@ REPLAY_METHODS = ("pbvs", "shortest-path")
 COMPARED_METHODS = ("pbvs", "shortest-path", "ibvs")  # its plot of several laws
 REPLAY_TIMES_S = (0.0, 1.0, 2.5)  # and each run's end
 
+# The benchmark page's study: the default benchmark without its arm study (the arm page
+# shows that one).
+BENCHMARK = "{arm: null}"
 # The reduced studies (docs/studies/*.md say these, beside the command of the full study).
 DOMAIN = "{domain: {methods: [pbvs, shortest-path, ibvs], sampling: {poses: 50}}}"
 ROBUSTNESS = ("{robustness: {methods: [pbvs, ibvs, 2.5d], starts: [{task: "
@@ -104,6 +108,15 @@ def draw_run_figures(folder: Path) -> list[Path]:
                                               list(REPLAY_TIMES_S)), folder / "replay_frames")
 
 
+def draw_benchmark(folder: Path) -> list[Path]:
+    """The benchmark's table, report and Figs. 2–7, as ``drake-vs reproduce`` writes them."""
+    from drake_vs.api import reproduce
+    from drake_vs.studies.benchmark import load_study
+
+    written = reproduce(load_study(data=BENCHMARK), folder)
+    return [written.table, written.report, *written.figures]
+
+
 def draw_drawings(folder: Path) -> list[Path]:
     """The frames of the standard set-up and each task's start."""
     from page_drawings import frames_figure, task_starts_figure
@@ -166,6 +179,7 @@ def draw_arm(folder: Path) -> list[Path]:
 
 
 SETS: dict[str, tuple[Callable[[Path], list[Path]], str]] = {
+    "benchmark": (draw_benchmark, BENCHMARK),
     "getting-started": (draw_run_figures, f"{PLOT_METHOD} {REPLAY_METHODS} {RUN_TASK} "
                                           f"{RUN_AMOUNT} {REPLAY_TIMES_S} {COMPARED_METHODS}"),
     "drawings": (draw_drawings, ""),

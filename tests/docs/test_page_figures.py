@@ -40,7 +40,7 @@ PAGES = sorted(p for p in DOCS.rglob("*.md") if "_build" not in p.parts
 # What drake_vs_docs (docs/_ext/drake_vs_docs.py) and tutorial_figures (the tutorial's
 # pages' own figures, tests/docs/test_tutorial.py) write into docs/_generated, beside the
 # sets of page_figures.
-OTHER_SETS = {"benchmark", "laws", "rooms.svg", "tutorial"}
+OTHER_SETS = {"laws", "rooms.svg", "tutorial"}
 
 
 @pytest.mark.parametrize("page", PAGES, ids=lambda page: str(page.relative_to(DOCS)))
