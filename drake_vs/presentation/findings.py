@@ -14,6 +14,7 @@ import numpy as np
 
 from drake_vs.presentation.figures import series
 from drake_vs.presentation.style import law_name
+from drake_vs.simulation import metrics
 
 PAPER = ("pbvs", "shortest-path", "deguchi")
 # The standard image (docs/setup.md): 1024 px wide, its principal point at (512, 512).
@@ -250,11 +251,11 @@ def general_motion(rows: list[dict], trajectories: dict | None) -> list[Finding]
         "no feature left the image" if kept else "a feature left the image",
         _verdict(kept)))
     if trajectories and {"pbvs", "shortest-path", "deguchi"} <= set(trajectories):
-        # The largest distance of a feature from the image centre: max_feature_excursion_px
-        # (docs/metrics.md) of the trajectory run.
-        offset_px = {m: float(np.nanmax(np.linalg.norm(
-            trajectories[m]["image_points"].reshape(len(trajectories[m]["image_points"]), -1, 2)
-            - IMAGE_CENTRE_PX, axis=2))) for m in trajectories}
+        # The largest distance of a feature from the image centre (max_feature_excursion_px,
+        # docs/metrics.md) over the trajectory run, its points behind the camera left out.
+        offset_px = {m: metrics.max_of_defined(metrics.pixel_errors(
+            run["image_points"], np.full(run["image_points"].shape[1], IMAGE_CENTRE_PX)))
+            for m, run in trajectories.items()}
         similar = (abs(offset_px["shortest-path"] - offset_px["deguchi"])
                    < 0.25 * offset_px["deguchi"])
         pbvs_widest = offset_px["pbvs"] > max(offset_px["shortest-path"], offset_px["deguchi"])

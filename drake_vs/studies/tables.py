@@ -22,8 +22,7 @@ METRIC_COLUMNS = [
 ]
 EXTRA_COLUMNS = [
     "initial_feature_excursion_px", "final_mean_pixel_error_px", "camera_path_length_m",
-    "simulated_time_s",
-    "integrator_steps", "derivative_evaluations", "key",
+    "simulated_time_s", "integrator_steps", "derivative_evaluations", "key",
 ]
 TABLE_COLUMNS = CONFIG_COLUMNS + METRIC_COLUMNS + EXTRA_COLUMNS
 # The arm's metrics (drake_vs.arm): present in the records of runs on an arm.
