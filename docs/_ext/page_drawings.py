@@ -60,11 +60,8 @@ def frames_figure():
     p_WP, outline = _target_in_world()
     axis.scatter(*p_WP.T, color=TARGET_COLOUR, s=30, depthshade=False, label="target points")
     axis.plot(*outline.T, color=TARGET_COLOUR)
-    starts, ends = frustum_segments(Scenario().camera, depth=0.25)
     for name in ("D", "C"):
-        X = frames[name]
-        for a, b in zip(X.multiply(starts).T, X.multiply(ends).T, strict=True):
-            axis.plot(*np.column_stack([a, b]), color="0.55", linewidth=0.8)
+        _frustum(axis, Scenario().camera, frames[name], 0.25, "0.55")
     offsets = {"W": (-0.12, -0.12, -0.05), "O": (0.05, 0.05, 0.1), "D": (0.05, -0.1, -0.1),
                "C": (0.05, -0.1, -0.1)}
     for name, X in frames.items():
@@ -146,6 +143,13 @@ def task_starts_figure():
     return figure
 
 
+def _frustum(axis, camera, X_WC: RigidTransform, depth: float, colour: str) -> None:
+    """The camera's frustum, ``depth`` deep, at X_WC (its edges as the replay draws them)."""
+    starts, ends = frustum_segments(camera, depth=depth)
+    for a, b in zip(X_WC.multiply(starts).T, X_WC.multiply(ends).T, strict=True):
+        axis.plot(*np.column_stack([a, b]), color=colour, linewidth=0.8)
+
+
 def _equal_limits(axis, points: np.ndarray, margin: float = 0.2) -> None:
     """Equal scales on a 3-D axis's three axes, framing ``points`` (k × 3)."""
     centre = (points.min(axis=0) + points.max(axis=0)) / 2
@@ -167,11 +171,10 @@ def _replay_scene(axis, result: RunResult, indices: np.ndarray) -> None:
     axis.plot(*result.p_WC.T, color=colour, linewidth=2, label="camera centre's path")
     axis.plot(*np.column_stack([result.p_WC[0], result.p_WD]), color="0.4", linewidth=0.8,
               linestyle="--", label="straight segment to the goal")
-    starts, ends = frustum_segments(result.scenario.camera, depth=FRUSTUM_DEPTH_M)
     for i in indices:
-        X_WC = RigidTransform(RotationMatrix(result.R_WC[i]), result.p_WC[i])
-        for a, b in zip(X_WC.multiply(starts).T, X_WC.multiply(ends).T, strict=True):
-            axis.plot(*np.column_stack([a, b]), color=colour, linewidth=0.8)
+        _frustum(axis, result.scenario.camera,
+                 RigidTransform(RotationMatrix(result.R_WC[i]), result.p_WC[i]),
+                 FRUSTUM_DEPTH_M, colour)
     _equal_limits(axis, np.vstack([p_WP, result.p_WC]), margin=0.1)
     axis.view_init(elev=-150, azim=-60, vertical_axis="y")
     axis.set_xlabel("x_W (m)")

@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses as dc
 import hashlib
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 GENERATED = Path(__file__).resolve().parents[1] / "_generated"
@@ -49,22 +49,29 @@ ARM = ("{methods: [shortest-path, ibvs, partitioned], paper_methods: [shortest-p
        "amounts: [40]}], arm: {random_poses: 20}}")
 
 
-def _stamp(*parts: str) -> str:
-    """A hash of drake_vs's files, of these two modules and of ``parts`` (the settings)."""
+def files_digest(files: Iterable[Path], *parts: str) -> str:
+    """A hash of what generated figures depend on: drake_vs's files, ``files`` (the code that
+    draws them, a page) and ``parts`` (their settings). tutorial_figures keys its pages by
+    it too."""
     import drake_vs
 
     digest = hashlib.sha256()
-    here = Path(__file__).resolve().parent
     package = Path(drake_vs.__file__).resolve().parent
-    files = [*sorted(package.rglob("*")), here / "page_figures.py", here / "page_drawings.py"]
-    for path in files:
+    for path in [*sorted(package.rglob("*")), *files]:
         if path.is_file() and path.suffix != ".pyc" and "__pycache__" not in path.parts:
-            name = path.relative_to(package if path.is_relative_to(package) else here)
+            name = path.relative_to(package.parent) if path.is_relative_to(package.parent) \
+                else Path(path.name)
             digest.update(name.as_posix().encode() + b"\0")
             digest.update(hashlib.sha256(path.read_bytes()).digest())
     for part in parts:
         digest.update(part.encode() + b"\0")
     return digest.hexdigest()
+
+
+def _stamp(*parts: str) -> str:
+    """The digest of a set: the package, these two modules and ``parts`` (the settings)."""
+    here = Path(__file__).resolve().parent
+    return files_digest([here / "page_figures.py", here / "page_drawings.py"], *parts)
 
 
 def _current(folder: Path, stamp: str, draw: Callable[[Path], list[Path]]) -> None:

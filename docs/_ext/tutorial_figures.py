@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import contextlib
 import doctest
-import hashlib
 import io
 import logging
 import re
@@ -84,15 +83,10 @@ def shown_figures(page: Path) -> list[str]:
 
 def _key(page: Path) -> str:
     """A hash of what the page's figures depend on: its text, the files beside it, the
-    package's files and this file."""
-    digest = hashlib.sha256()
-    files = [page, Path(__file__), *sorted(TUTORIAL.glob("*.py")),
-             *sorted(p for p in (ROOT / "drake_vs").rglob("*")
-                     if p.is_file() and "__pycache__" not in p.parts)]
-    for path in files:
-        name = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path.name
-        digest.update(str(name).encode() + b"\0" + path.read_bytes())
-    return digest.hexdigest()
+    package's files and this file (page_figures.files_digest)."""
+    from page_figures import files_digest
+
+    return files_digest([page, Path(__file__), *sorted(TUTORIAL.glob("*.py"))])
 
 
 def make_figures(page: Path) -> list[Path]:
