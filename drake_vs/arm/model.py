@@ -31,9 +31,9 @@ class ArmModelError(ValueError):
     """A model file that cannot serve as the arm (the message says why, in one line)."""
 
 
-def bundled_model_file() -> Path:
-    """The PUMA 560 model shipped with drake_vs (drake_vs/models/puma560.urdf)."""
-    return Path(str(resources.files("drake_vs") / "models" / "puma560.urdf"))
+def bundled_model_file(name: str = "puma560") -> Path:
+    """A model shipped with drake_vs: drake_vs/models/<name>.urdf ("puma560", "panda")."""
+    return Path(str(resources.files("drake_vs") / "models" / f"{name}.urdf"))
 
 
 class ArmModel:

@@ -52,7 +52,8 @@ class ArmPlacement:
 
 def _model(config: ArmConfig) -> ArmModel:
     """The configured model, its limits overridden as asked, its base not yet placed."""
-    model_file = Path(config.model_file) if config.model_file else bundled_model_file()
+    model_file = (Path(config.model_file) if config.model_file
+                  else bundled_model_file(config.model))
     try:
         model = ArmModel(model_file=model_file, flange_frame=config.flange_frame,
                          X_FC=config.X_FC.GetDeterministicValue())
@@ -94,8 +95,8 @@ def place_arm(config: ArmConfig, *, X_WD: RigidTransform) -> ArmPlacement:
         ArmSetupError: for a model that does not load, a goal configuration outside the
             limits, or (with a given base pose) a goal pose the arm cannot reach.
     """
-    q_goal = np.radians(np.asarray(config.goal_joint_positions_deg, dtype=float))
-    model = _model(config)  # its validation checked q_goal's length
+    model = _model(config)  # its validation checked the goal's length
+    q_goal = np.radians(np.asarray(config.resolved_goal_deg(), dtype=float))
     if config.X_WB is None:
         model.X_WB = X_WD @ model.X_WC(q_goal).inverse()
     else:

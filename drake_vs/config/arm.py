@@ -15,6 +15,12 @@ MAPPINGS = ("dls", "dik")
 # the one from which the most benchmark starting poses are reachable inside the limits,
 # with the wrist well away from its singularity (q5 = 0); see the README's arm section.
 PUMA560_GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]
+# The Panda's, chosen the same way (experiments/arm_goal_search.py), near Franka's "ready"
+# posture (0, −45, 0, −135, 0, 90, 45).
+PANDA_GOAL_DEG = [0.0, -45.0, 0.0, -135.0, 0.0, 90.0, 45.0]
+
+# The bundled models (drake_vs/models/<name>.urdf) and their goal configurations.
+BUNDLED_MODELS = {"puma560": PUMA560_GOAL_DEG, "panda": PANDA_GOAL_DEG}
 
 
 def default_X_FC() -> Transform:
@@ -26,16 +32,19 @@ def default_X_FC() -> Transform:
 class ArmConfig:
     """An eye-in-hand arm carrying the camera. All angles in degrees."""
 
-    # A URDF or SDFormat file of one fixed-base serial model; None: the bundled PUMA 560
-    # (drake_vs/models/puma560.urdf).
+    # The bundled model that carries the camera: "puma560" (6 joints) or "panda" (the
+    # Franka Emika Panda, 7 joints), drake_vs/models/<model>.urdf; ignored when model_file
+    # is given.
+    model: str = "puma560"
+    # A URDF or SDFormat file of one fixed-base serial model, instead of a bundled one.
     model_file: str | None = None
     # The name of the model's frame F that carries the camera.
     flange_frame: str = "flange"
     # The camera's pose X_FC in F; by default 5 cm out along F's z axis, looking along it.
     X_FC: Transform = dc.field(default_factory=default_X_FC)
-    # The configuration at the goal pose.
-    goal_joint_positions_deg: list[float] = dc.field(
-        default_factory=lambda: list(PUMA560_GOAL_DEG))
+    # The configuration at the goal pose; None: the bundled model's (PUMA560_GOAL_DEG,
+    # PANDA_GOAL_DEG). A model_file needs it.
+    goal_joint_positions_deg: list[float] | None = None
     # The pose of the model's base in the world (W = O, the target). None: placed so that
     # the goal configuration puts the camera exactly at the goal pose.
     X_WB: Transform | None = None
@@ -63,8 +72,24 @@ class ArmConfig:
     # falls to this.
     limit_reached_margin: float = 1e-3
 
+    def resolved_goal_deg(self) -> list[float] | None:
+        """The goal configuration: the given one, else the bundled model's (None for a
+        model_file without one, which ``validate`` refuses)."""
+        if self.goal_joint_positions_deg is not None:
+            return list(self.goal_joint_positions_deg)
+        if self.model_file:
+            return None
+        return list(BUNDLED_MODELS.get(self.model, PUMA560_GOAL_DEG))
+
     def validate(self, num_joints: int | None = None) -> None:
         """Raise ConfigError naming the first invalid field (joint counts once known)."""
+        if not self.model_file and self.model not in BUNDLED_MODELS:
+            raise ConfigError(f"unknown arm.model {self.model!r}; choose one of: "
+                              + ", ".join(BUNDLED_MODELS) + " (or give arm.model_file)")
+        if (self.model_file and self.goal_joint_positions_deg is None
+                and num_joints is not None):  # the model loads first: its faults come first
+            raise ConfigError(f"arm.goal_joint_positions_deg: a model_file needs its goal "
+                              f"configuration ({num_joints} angles, one per joint, degrees)")
         fixed_pose(self.X_FC, "arm.X_FC")
         if self.X_WB is not None:
             fixed_pose(self.X_WB, "arm.X_WB")
@@ -79,7 +104,7 @@ class ArmConfig:
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"arm.{name} must be a finite positive number, got {value!r}")
-        lists = {"goal_joint_positions_deg": self.goal_joint_positions_deg,
+        lists = {"goal_joint_positions_deg": self.resolved_goal_deg(),
                  "initial_joint_positions_deg": self.initial_joint_positions_deg,
                  "velocity_limits_deg_s": self.velocity_limits_deg_s}
         for name, values in lists.items():

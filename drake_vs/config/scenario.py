@@ -195,7 +195,7 @@ class Scenario:
         """Refuse a run that could cost more than ``limits`` (drake_vs.config.cost)."""
         self.limits.validate()
         sensor = self.sensor
-        joints = 0 if self.arm is None else len(self.arm.goal_joint_positions_deg)
+        joints = 0 if self.arm is None else len(self.arm.resolved_goal_deg() or [])
         check_cost(estimate_cost(horizon_s=self.horizon_s,
                                  max_step_size_s=self.simulator_config.max_step_size,
                                  frame_period_s=sensor.resolved_frame_period_s(),

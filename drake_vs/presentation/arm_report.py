@@ -109,7 +109,7 @@ def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figur
     """The report's section: set-up, the claim's verdict, a table per law."""
     arm = arm_study.arm
     measured, agrees, why = claim_verdict(rows, methods)
-    goal = ", ".join(f"{v:g}" for v in arm.goal_joint_positions_deg)
+    goal = ", ".join(f"{v:g}" for v in arm.resolved_goal_deg())
     lines = [
         "## The paper's motivation, measured: joint limits on an eye-in-hand arm", "",
         "The paper argues that image-based and partitioned laws take the robot to its joint "

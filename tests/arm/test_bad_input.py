@@ -193,3 +193,15 @@ def test_the_bundled_arm_runs():
     assert result.metrics.termination == "converged", result.termination_message
     assert result.joint_positions.shape[1] == 6
     assert math.isfinite(result.arm_metrics.min_manipulability)
+
+
+def test_an_unknown_bundled_model_is_named():
+    message = config_error(model="puma600")
+    assert "arm.model" in message and "'puma600'" in message and "panda" in message
+
+
+def test_a_model_file_without_a_goal_configuration_is_named(tmp_path):
+    from drake_vs.arm.model import bundled_model_file
+
+    message = config_error(model_file=str(bundled_model_file("panda")))
+    assert "arm.goal_joint_positions_deg" in message and "7 angles" in message

@@ -72,3 +72,18 @@ def test_its_limits_and_masses_are_the_published_ones():
     masses = [plant.GetBodyByName(f"link{i}").default_mass() for i in range(1, 8)]
     assert masses == MASS
     assert sum(masses) == pytest.approx(16.062, abs=1e-3)
+
+
+def test_arm_model_panda_selects_the_bundled_panda_at_its_goal_configuration():
+    """`arm: {model: panda}` loads this file, 7 joints, and its default goal puts the camera
+    exactly at the goal pose (the base placed for it)."""
+    from drake_vs.arm.setup import place_arm
+    from drake_vs.config.arm import PANDA_GOAL_DEG, ArmConfig
+
+    X_WD = RigidTransform([0.1, -0.2, 0.45])
+    placement = place_arm(ArmConfig(model="panda"), X_WD=X_WD)
+    assert placement.model.num_joints == 7
+    np.testing.assert_allclose(np.degrees(placement.q_goal), PANDA_GOAL_DEG, atol=1e-12)
+    np.testing.assert_allclose(placement.model.X_WC(placement.q_goal).GetAsMatrix4(),
+                               X_WD.GetAsMatrix4(), atol=1e-12)
+    np.testing.assert_allclose(placement.model.position_upper, UPPER)

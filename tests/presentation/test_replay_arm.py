@@ -63,7 +63,7 @@ def dh_base(scenario) -> np.ndarray:
     """The base pose the arm's set-up must find: the goal configuration puts the camera
     (at X_FC on the flange) exactly at the goal pose (the target frame is the world)."""
     X_FC = scenario.arm.X_FC.GetDeterministicValue().GetAsMatrix4()
-    q_goal = np.radians(scenario.arm.goal_joint_positions_deg)
+    q_goal = np.radians(scenario.arm.resolved_goal_deg())
     X_BC = dh_poses(np.eye(4), q_goal)[-1] @ X_FC
     return scenario.goal_pose().GetAsMatrix4() @ np.linalg.inv(X_BC)
 
