@@ -13,6 +13,28 @@ from drake_vs.plant.kinematics import pose_state, state_prerequisites
 from drake_vs.plant.trial_stages import TrialStages
 
 
+class JointVelocityMapping:
+    """q̇(q, V_C): the law's twist mapped to joint velocities by DLS or Drake's differential
+    IK (drake_vs.arm.mapping), the arm's Jacobian from its model."""
+
+    def __init__(self, *, model: ArmModel, mapping: str = "dls", dls_max_damping: float = 0.05,
+                 dls_singular_value_threshold: float = 0.05,
+                 dik_time_step_s: float = 0.01) -> None:
+        self._model = model
+        self._dls = {"max_damping": dls_max_damping,
+                     "threshold": dls_singular_value_threshold}
+        self._dik = (dik_parameters(lower=model.position_lower, upper=model.position_upper,
+                                    velocity_limit=model.velocity_upper,
+                                    time_step_s=dik_time_step_s)
+                     if mapping == "dik" else None)
+
+    def __call__(self, q: np.ndarray, V_C: np.ndarray) -> np.ndarray:
+        J = self._model.camera_jacobian(q)
+        if self._dik is not None:
+            return differential_ik(q, J, V_C, self._dik)
+        return damped_least_squares(J, V_C, **self._dls)
+
+
 class ArmKinematics(LeafSystem):
     """Joint positions q as continuous state, q̇ from V_C by DLS or Drake's differential IK,
     the camera pose by forward kinematics. A drop-in for CameraKinematics.
@@ -40,13 +62,10 @@ class ArmKinematics(LeafSystem):
         self.trial_stages = TrialStages()  # as CameraKinematics's
         self._model = model
         n = model.num_joints
-        self._mapping = mapping
-        self._dls = {"max_damping": dls_max_damping,
-                     "threshold": dls_singular_value_threshold}
-        self._dik = (dik_parameters(lower=model.position_lower, upper=model.position_upper,
-                                    velocity_limit=model.velocity_upper,
-                                    time_step_s=dik_time_step_s)
-                     if mapping == "dik" else None)
+        self._mapping = JointVelocityMapping(
+            model=model, mapping=mapping, dls_max_damping=dls_max_damping,
+            dls_singular_value_threshold=dls_singular_value_threshold,
+            dik_time_step_s=dik_time_step_s)
         state_index = self.DeclareContinuousState(BasicVector(np.asarray(q_initial, float)))
         self._V_C = self.DeclareVectorInputPort("V_C", 6)
         self.DeclareAbstractOutputPort(
@@ -65,10 +84,7 @@ class ArmKinematics(LeafSystem):
 
     def joint_velocities(self, q: np.ndarray, V_C: np.ndarray) -> np.ndarray:
         """q̇ for the twist V_C at q (the mapping this system integrates)."""
-        J = self._model.camera_jacobian(q)
-        if self._dik is not None:
-            return differential_ik(q, J, V_C, self._dik)
-        return damped_least_squares(J, V_C, **self._dls)
+        return self._mapping(q, V_C)
 
     def _q(self, context) -> np.ndarray:
         return context.get_continuous_state_vector().CopyToVector()

@@ -97,8 +97,45 @@ class ArmModel:
         self.position_lower = plant.GetPositionLowerLimits()
         self.position_upper = plant.GetPositionUpperLimits()
         self.velocity_upper = plant.GetVelocityUpperLimits()
+        # Each joint's torque limit: its actuator's effort limit (a URDF <transmission>);
+        # NaN for a joint without an actuator.
+        self.torque_upper = np.full(self.num_joints, np.nan)
+        for index in plant.GetJointActuatorIndices():
+            actuator = plant.get_joint_actuator(index)
+            self.torque_upper[actuator.joint().velocity_start()] = actuator.effort_limit()
+        self.model_file = model_file
         self._base_frame = plant.world_frame()  # B, in the plant (module docstring)
         self.X_WB = X_WB if X_WB is not None else RigidTransform()
+
+    def new_plant(self) -> MultibodyPlant:
+        """A second, continuous plant of the same model, its base welded, for a diagram to
+        simulate (this one's context serves the kinematics)."""
+        plant = MultibodyPlant(time_step=0.0)
+        (model,) = Parser(plant).AddModels(str(self.model_file))
+        base = plant.get_body(plant.GetBodyIndices(model)[0])
+        plant.WeldFrames(plant.world_frame(), base.body_frame())
+        plant.Finalize()
+        return plant
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (n × n), the joint-space inertia."""
+        self.plant.SetPositions(self.context, q)
+        return self.plant.CalcMassMatrix(self.context)
+
+    def gravity_torques(self, q: np.ndarray) -> np.ndarray:
+        """The joint torques that hold the arm still at q against gravity, −τ_g(q) (gravity
+        along the base's −z: the arm stands upright)."""
+        self.plant.SetPositions(self.context, q)
+        return -self.plant.CalcGravityGeneralizedForces(self.context)
+
+    def joint_accelerations(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray
+                            ) -> np.ndarray:
+        """q̈ = M(q)⁻¹ (τ + τ_g(q) − C(q, v) v): the arm's forward dynamics under torques τ."""
+        self.plant.SetPositions(self.context, q)
+        self.plant.SetVelocities(self.context, v)
+        bias = self.plant.CalcBiasTerm(self.context)
+        gravity = self.plant.CalcGravityGeneralizedForces(self.context)
+        return np.linalg.solve(self.plant.CalcMassMatrix(self.context), tau + gravity - bias)
 
     def X_WC(self, q: np.ndarray) -> RigidTransform:
         """Forward kinematics: the camera pose at joint positions q."""

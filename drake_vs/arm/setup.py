@@ -75,7 +75,34 @@ def _model(config: ArmConfig) -> ArmModel:
     if not np.all(np.isfinite(model.velocity_upper)):
         raise ArmSetupError("arm: every joint needs a finite velocity limit (in the model or "
                             "in arm.velocity_limits_deg_s)")
+    if config.torque_limits_Nm is not None:
+        model.torque_upper = np.asarray(config.torque_limits_Nm, dtype=float)
+    if config.dynamics:
+        check_dynamics(model)
     return model
+
+
+def check_dynamics(model: ArmModel) -> None:
+    """Refuse a model that cannot be simulated with dynamics: links without inertia (a
+    singular mass matrix), or a joint without a finite positive torque limit."""
+    q_mid = (model.position_lower + model.position_upper) / 2
+    smallest = float(np.min(np.linalg.eigvalsh(model.mass_matrix(q_mid))))
+    if not smallest > 1e-9:
+        raise ArmSetupError(
+            f"arm.dynamics: {model.model_file.name} has no inertia for its joints (the mass "
+            f"matrix's smallest eigenvalue is {smallest:.3g}): a kinematic model; give a "
+            "model with link masses and inertias, or set arm.dynamics to false")
+    for i, name in enumerate(model.joint_names):
+        limit = model.torque_upper[i]
+        if np.isnan(limit):
+            raise ArmSetupError(
+                f"arm.torque_limits_Nm: {model.model_file.name} gives {name} no torque limit "
+                "(no actuator with an effort limit); give arm.torque_limits_Nm")
+        if not (np.isfinite(limit) and limit > 0):
+            raise ArmSetupError(
+                f"arm.torque_limits_Nm: {name}'s torque limit in {model.model_file.name} is "
+                f"{limit:g} N·m; it must be finite and positive (or give "
+                "arm.torque_limits_Nm)")
 
 
 def outside_limits(model: ArmModel, q: np.ndarray) -> str | None:
@@ -85,6 +112,16 @@ def outside_limits(model: ArmModel, q: np.ndarray) -> str | None:
             return (f"{name} at {math.degrees(q[i]):.2f}° is outside its limits "
                     f"[{math.degrees(model.position_lower[i]):.1f}°, "
                     f"{math.degrees(model.position_upper[i]):.1f}°]")
+    return None
+
+
+def gravity_overload(model: ArmModel, q: np.ndarray) -> str | None:
+    """Which joint cannot hold the arm still at q against gravity within its torque limit, in
+    words; None if every joint can."""
+    needed = np.abs(model.gravity_torques(q))
+    for i in np.flatnonzero(needed > model.torque_upper):
+        return (f"{model.joint_names[i]} needs {needed[i]:.3g} N·m to hold the arm against "
+                f"gravity, beyond its {model.torque_upper[i]:.3g} N·m limit")
     return None
 
 

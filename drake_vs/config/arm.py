@@ -15,9 +15,11 @@ MAPPINGS = ("dls", "dik")
 # the one from which the most benchmark starting poses are reachable inside the limits,
 # with the wrist well away from its singularity (q5 = 0); see the README's arm section.
 PUMA560_GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]
-# The Panda's, chosen the same way (experiments/arm_goal_search.py), near Franka's "ready"
-# posture (0, −45, 0, −135, 0, 90, 45).
-PANDA_GOAL_DEG = [0.0, -45.0, 0.0, -135.0, 0.0, 90.0, 45.0]
+# The Panda's, chosen the same way among 150 configurations drawn around Franka's "ready"
+# posture (0, −45, 0, −135, 0, 90, 45) with every joint at least 15 % of its range from its
+# limits: 335 of the arm study's 405 starts are reachable from it (96 of the 105 sweeps' and
+# 239 of the 300 random poses'; the ready posture: 278).
+PANDA_GOAL_DEG = [44.0, -23.0, 29.0, -150.0, 23.0, 52.0, -11.0]
 
 # The bundled models (drake_vs/models/<name>.urdf) and their goal configurations.
 BUNDLED_MODELS = {"puma560": PUMA560_GOAL_DEG, "panda": PANDA_GOAL_DEG}
@@ -71,6 +73,15 @@ class ArmConfig:
     # A joint counts as having reached its limit when its margin (a fraction of its range)
     # falls to this.
     limit_reached_margin: float = 1e-3
+    # True: the arm is a continuous MultibodyPlant under gravity (the model needs inertias),
+    # its joint velocities tracked by computed torque, the torques clamped at their limits
+    # (drake_vs.arm.dynamics); False: the joints follow the mapping's velocities exactly.
+    dynamics: bool = False
+    # Dynamics: the velocity loop's gain K_v, 1/s (the velocity error decays as e^(−K_v t)).
+    velocity_gain: float = 40.0
+    # Dynamics: override of the model's torque limits (its actuators' effort limits), N·m
+    # per joint; None: the model's.
+    torque_limits_Nm: list[float] | None = None
 
     def resolved_goal_deg(self) -> list[float] | None:
         """The goal configuration: the given one, else the bundled model's (None for a
@@ -100,13 +111,16 @@ class ArmConfig:
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value >= 0):
                 raise ConfigError(f"arm.{name} must be a finite number >= 0, got {value!r}")
-        for name in ("dik_time_step_s", "limit_reached_margin"):
+        if not isinstance(self.dynamics, bool):
+            raise ConfigError(f"arm.dynamics must be true or false, got {self.dynamics!r}")
+        for name in ("dik_time_step_s", "limit_reached_margin", "velocity_gain"):
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"arm.{name} must be a finite positive number, got {value!r}")
         lists = {"goal_joint_positions_deg": self.resolved_goal_deg(),
                  "initial_joint_positions_deg": self.initial_joint_positions_deg,
-                 "velocity_limits_deg_s": self.velocity_limits_deg_s}
+                 "velocity_limits_deg_s": self.velocity_limits_deg_s,
+                 "torque_limits_Nm": self.torque_limits_Nm}
         for name, values in lists.items():
             if values is None:
                 continue
@@ -115,8 +129,10 @@ class ArmConfig:
             if num_joints is not None and len(values) != num_joints:
                 raise ConfigError(f"arm.{name} needs {num_joints} values (one per joint), "
                                  f"got {len(values)}")
-        if self.velocity_limits_deg_s is not None and min(self.velocity_limits_deg_s) <= 0:
-            raise ConfigError("arm.velocity_limits_deg_s must be positive")
+        for name in ("velocity_limits_deg_s", "torque_limits_Nm"):
+            values = getattr(self, name)
+            if values is not None and min(values, default=1.0) <= 0:
+                raise ConfigError(f"arm.{name} must be positive")
         if self.position_limits_deg is not None:
             limits = self.position_limits_deg
             if num_joints is not None and len(limits) != num_joints:

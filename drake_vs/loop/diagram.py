@@ -16,7 +16,8 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from drake_vs import registry
-from drake_vs.arm.kinematics import ArmKinematics
+from drake_vs.arm.dynamics import ArmDynamics
+from drake_vs.arm.kinematics import ArmKinematics, JointVelocityMapping
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
 from drake_vs.config.scenario import Scenario
 from drake_vs.config.tasks import initial_pose
@@ -49,7 +50,7 @@ class ServoLoop:
     """A built servo-loop diagram and handles to the parts a simulation reads."""
 
     diagram: Diagram
-    kinematics: CameraKinematics | ArmKinematics
+    kinematics: CameraKinematics | ArmKinematics | ArmDynamics
     projection: CameraProjection
     estimator: LeafSystem | None  # None for laws that need no pose estimate
     controller: LeafSystem
@@ -86,7 +87,11 @@ class ServoLoop:
         context = self.kinematics.GetMyMutableContextFromRoot(root_context)
         if self.arm is None:
             self.kinematics.set_pose(context, start.X_WC_initial)
-        elif start.q_initial is not None:
+        elif start.q_initial is None:
+            pass
+        elif isinstance(self.kinematics, ArmDynamics):
+            self.kinematics.set_joint_state(context, start.q_initial)  # at rest
+        else:
             context.SetContinuousState(start.q_initial)
 
     def prime_sensor(self, root_context, scenario: Scenario) -> None:
@@ -183,11 +188,19 @@ def _add_kinematics(builder: DiagramBuilder, scenario: Scenario, X_WD: RigidTran
     placement = arm_placement_for(scenario)
     q_initial, _ = placement.initial_configuration(X_WC_initial)
     arm = scenario.arm
+    mapping = {"mapping": arm.mapping, "dls_max_damping": arm.dls_max_damping,
+               "dls_singular_value_threshold": arm.dls_singular_value_threshold,
+               "dik_time_step_s": arm.dik_time_step_s}
+    q_initial = q_initial if q_initial is not None else placement.q_goal
+    if arm.dynamics:
+        dynamics = builder.AddNamedSystem("arm_dynamics", ArmDynamics(
+            model=placement.model,
+            joint_velocities=JointVelocityMapping(model=placement.model, **mapping),
+            torque_limits=placement.model.torque_upper, velocity_gain=arm.velocity_gain,
+            q_initial=q_initial))
+        return dynamics, placement
     kinematics = builder.AddNamedSystem("arm_kinematics", ArmKinematics(
-        model=placement.model, q_initial=q_initial if q_initial is not None
-        else placement.q_goal, mapping=arm.mapping, dls_max_damping=arm.dls_max_damping,
-        dls_singular_value_threshold=arm.dls_singular_value_threshold,
-        dik_time_step_s=arm.dik_time_step_s))
+        model=placement.model, q_initial=q_initial, **mapping))
     return kinematics, placement
 
 
@@ -249,6 +262,9 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     if arm is not None:
         logged += [(name, kinematics.GetOutputPort(name))
                    for name in ("joint_positions", "joint_velocities")]
+    if isinstance(kinematics, ArmDynamics):
+        logged += [(name, kinematics.GetOutputPort(name)) for name in (
+            "commanded_joint_velocities", "requested_joint_torques", "joint_torques")]
     for name, port in logged:
         # publish_period=0: one sample per integrator step, forcing no extra steps.
         loggers[name] = LogVectorOutput(port, builder, publish_period=0.0)
@@ -260,7 +276,8 @@ def make_diagram(*, scenario: Scenario) -> ServoLoop:
     builder.ExportOutput(V_C, "V_C")
     diagram = builder.Build()
     diagram.set_name(f"servo_loop[{scenario.method}, {estimator_name}"
-                     + ("]" if arm is None else f", arm {scenario.arm.mapping}]"))
+                     + ("]" if arm is None else f", arm {scenario.arm.mapping}"
+                        + (", dynamics]" if scenario.arm.dynamics else "]")))
     return ServoLoop(
         diagram=diagram,
         kinematics=kinematics,

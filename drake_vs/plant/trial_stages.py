@@ -68,14 +68,18 @@ class TrialStages:
         self.fault = None
         self._accepted = (time_s, state)
 
-    def _at_accepted_state(self, context) -> bool:
+    def _at_accepted_state(self, context, state: np.ndarray | None) -> bool:
+        if state is None:
+            state = context.get_continuous_state_vector().CopyToVector()
         return (self._accepted is not None and context.get_time() == self._accepted[0]
-                and np.array_equal(context.get_continuous_state_vector().CopyToVector(),
-                                   self._accepted[1]))
+                and np.array_equal(state, self._accepted[1]))
 
-    def derivatives(self, context, rate: Callable[[], np.ndarray], size: int) -> np.ndarray:
+    def derivatives(self, context, rate: Callable[[], np.ndarray], size: int,
+                    state: np.ndarray | None = None) -> np.ndarray:
         """``rate()``, or ``size`` NaNs (which make the integrator reject the step) when it
-        meets degenerate geometry or is not finite; what it met is kept in ``fault``."""
+        meets degenerate geometry or is not finite; what it met is kept in ``fault``.
+        ``state``: the continuous state that ``accept`` is given (by default the context's
+        own, for a system that holds it)."""
         try:
             value = rate()
             if math.isfinite(sum(value.tolist())):  # (a sum that overflows counts as not)
@@ -93,7 +97,7 @@ class TrialStages:
             if not self.law_raised(error):
                 raise
             fault = StageFault(law_error(error), context.get_time())
-        if self._at_accepted_state(context):
+        if self._at_accepted_state(context, state):
             raise fault.error
         # A non-finite trial state follows from an earlier stage's fault: keep that one.
         if self.fault is None or fault.reason != "diverged":

@@ -10,6 +10,9 @@ from drake_vs.arm.metrics import (
     joint_path_length,
     max_speed_fraction,
     min_manipulability,
+    saturated_time_fraction,
+    settled_tracking_error_fraction,
+    torque_over_limit,
     tracking_errors,
 )
 from drake_vs.arm.model import ArmModel
@@ -18,9 +21,11 @@ from drake_vs.simulation.dense_output import hermite
 
 
 def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,
-                    logs: dict[str, np.ndarray]) -> ArmMetrics:
+                    logs: dict[str, np.ndarray], settle_s: float = 0.0) -> ArmMetrics:
     """The arm's metrics from its logged joint trajectories: ``joint_positions``,
-    ``joint_velocities`` and ``V_C``, one row per step at times ``t``."""
+    ``joint_velocities`` and ``V_C``, one row per step at times ``t``; with dynamics also
+    ``requested_joint_torques`` and ``joint_torques``, and ``settle_s`` the velocity loop's
+    settling time (5 / K_v)."""
     q, q_dot, V_C = logs["joint_positions"], logs["joint_velocities"], logs["V_C"]
     margins = joint_limit_margins(q, model.position_lower, model.position_upper)
     k, joint = np.unravel_index(int(np.argmin(margins)), margins.shape)
@@ -35,6 +40,24 @@ def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,
 
     linear, angular = (tracking_errors(jacobians[moved], q_dot[moved], V_C[moved])
                        if moved.any() else (np.zeros(1), np.zeros(1)))
+    dynamics = {}
+    if moved.any():
+        error = np.einsum("kij,kj->ki", jacobians[moved], q_dot[moved]) - V_C[moved]
+        dynamics["max_settled_tracking_error_fraction"] = settled_tracking_error_fraction(
+            t[moved], np.linalg.norm(error, axis=1), V_C[moved], settle_s)
+    if "joint_torques" in logs and moved.any():
+        requested, applied = logs["requested_joint_torques"], logs["joint_torques"]
+        over, fraction = torque_over_limit(requested[moved], model.torque_upper)
+        accelerations = [model.joint_accelerations(q_k, v_k, tau_k) for q_k, v_k, tau_k
+                         in zip(q[moved], q_dot[moved], applied[moved], strict=True)]
+        dynamics |= {
+            "torque_saturated_fraction": saturated_time_fraction(
+                t[moved], requested[moved], model.torque_upper),
+            "max_torque_over_limit_Nm": over, "max_torque_fraction": fraction,
+            "max_joint_acceleration_radps2": float(np.max(np.abs(accelerations)))}
+    elif "joint_torques" in logs:  # ended before its first step
+        dynamics = dict.fromkeys(("torque_saturated_fraction", "max_torque_over_limit_Nm",
+                                  "max_torque_fraction", "max_joint_acceleration_radps2"), 0.0)
     return ArmMetrics(
         min_joint_limit_margin=float(margins[k, joint]),
         limiting_joint=int(joint) + 1,
@@ -48,4 +71,5 @@ def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,
             q_dot[moved], model.velocity_upper) if moved.any() else 0.0),
         max_tracking_error_linear_mps=float(np.max(linear)),
         max_tracking_error_angular_radps=float(np.max(angular)),
+        **dynamics,
     )

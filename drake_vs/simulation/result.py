@@ -39,6 +39,11 @@ class RunResult:
     arm_metrics: ArmMetrics | None = None
     joint_positions: np.ndarray | None = None
     joint_velocities: np.ndarray | None = None
+    # With dynamics: the mapping's joint velocities, and the torques before and after the
+    # clamp at the limits (n, J), rad/s and N·m.
+    commanded_joint_velocities: np.ndarray | None = None
+    requested_joint_torques: np.ndarray | None = None
+    joint_torques: np.ndarray | None = None
     # The arm's model, its base placed (for drawing the run).
     arm_model: ArmModel | None = None
 

@@ -195,6 +195,9 @@ def _trajectories(loop: ServoLoop, start: Start, root_context
         q = start.q_initial if start.q_initial is not None else np.full(n, np.nan)
         signals |= {"joint_positions": np.asarray(q, float),
                     "joint_velocities": np.full(n, np.nan)}
+        if "joint_torques" in loop.loggers:
+            signals |= dict.fromkeys(("commanded_joint_velocities", "requested_joint_torques",
+                                      "joint_torques"), np.full(n, np.nan))
     return np.array([root_context.get_time()]), {k: v[None, :] for k, v in signals.items()}
 
 
@@ -251,8 +254,9 @@ def _result(scenario: Scenario, loop: ServoLoop, start: Start, termination: Term
         )
     found_arm_metrics = None
     if loop.arm is not None and start.q_initial is not None:
-        found_arm_metrics = arm_run_metrics(loop.arm.model, scenario.arm.limit_reached_margin,
-                                            t, logs)
+        found_arm_metrics = arm_run_metrics(
+            loop.arm.model, scenario.arm.limit_reached_margin, t, logs,
+            settle_s=5.0 / scenario.arm.velocity_gain if scenario.arm.dynamics else 0.0)
         crossed_at = found_arm_metrics.joint_limit_time_s
         if termination.reason == "joint_limit" and crossed_at is not None:
             joint = loop.arm.model.joint_names[found_arm_metrics.limiting_joint - 1]
@@ -276,5 +280,8 @@ def _result(scenario: Scenario, loop: ServoLoop, start: Start, termination: Term
         arm_metrics=found_arm_metrics,
         joint_positions=logs.get("joint_positions"),
         joint_velocities=logs.get("joint_velocities"),
+        commanded_joint_velocities=logs.get("commanded_joint_velocities"),
+        requested_joint_torques=logs.get("requested_joint_torques"),
+        joint_torques=logs.get("joint_torques"),
         arm_model=None if loop.arm is None else loop.arm.model,
     )

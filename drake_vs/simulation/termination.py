@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 from pydrake.systems.framework import EventStatus
 
-from drake_vs.arm.setup import outside_limits
+from drake_vs.arm.setup import gravity_overload, outside_limits
 from drake_vs.config.scenario import Scenario
 from drake_vs.geometry import DegenerateGeometryError
 from drake_vs.interrupts import raise_if_stop_requested
@@ -72,14 +72,19 @@ class Termination:
         # Joint limits end a run only under an unconstrained mapping (DLS); differential IK
         # keeps q within them up to the integrator's error.
         self._q_port = (loop.kinematics.GetOutputPort("joint_positions")
-                        if loop.arm is not None and scenario.arm.mapping == "dls" else None)
+                        if loop.arm is not None and (scenario.arm.mapping == "dls"
+                                                     or scenario.arm.dynamics) else None)
+        self._limits_end_runs = loop.arm is not None and scenario.arm.mapping == "dls"
         self._kinematics = loop.kinematics
         self._trial_stages = loop.kinematics.trial_stages
         self._trial_stages.clear()
         # What the kinematics integrates, at an accepted state: the law's twist (the camera),
         # or the joint velocities mapped from it (the arm).
+        self._dynamics = loop.arm is not None and scenario.arm.dynamics
         self._rate_port = (loop.kinematics.GetInputPort("V_C") if loop.arm is None
-                           else loop.kinematics.GetOutputPort("joint_velocities"))
+                           else loop.kinematics.GetOutputPort(
+                               "commanded_joint_velocities" if self._dynamics
+                               else "joint_velocities"))
         self._last_t = 0.0
         self._diagram = loop.diagram
         self._s_star = np.ascontiguousarray(loop.s_star, dtype=float)
@@ -113,10 +118,14 @@ class Termination:
             self._convergence_px if self._stop_at_convergence else -math.inf, self._s_star)
         if found == _NOT_FINITE:
             return "diverged", f"the camera state became non-finite at t = {t:.4g} s"
-        if q is not None:
+        if q is not None and self._limits_end_runs:
             problem = outside_limits(self._arm.model, q)
             if problem is not None:
                 return "joint_limit", f"{problem} at t = {t:.4g} s"
+        if self._dynamics and q is not None:
+            problem = gravity_overload(self._arm.model, q)
+            if problem is not None:
+                return "gravity_overload", f"{problem} at t = {t:.4g} s"
         if found == _TOO_FAR:
             return "diverged", f"the camera is {value:.3g} m from the target at t = {t:.4g} s"
         if found == _BEHIND:

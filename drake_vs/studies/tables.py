@@ -30,6 +30,8 @@ ARM_COLUMNS = [
     "min_joint_limit_margin", "limiting_joint", "joint_limit_reached", "joint_limit_time_s",
     "min_manipulability", "joint_path_length_rad", "max_joint_speed_fraction",
     "max_tracking_error_linear_mps", "max_tracking_error_angular_radps",
+    "torque_saturated_fraction", "max_torque_over_limit_Nm", "max_torque_fraction",
+    "max_joint_acceleration_radps2", "max_settled_tracking_error_fraction",
 ]
 # How close a run ended to the goal and how well its camera measured (drake_vs.simulation.result).
 ACCURACY_COLUMNS = ["final_position_error_m", "final_rotation_error_deg",
