@@ -22,6 +22,7 @@ TERMINATIONS = (
     "diverged",
     "joint_limit",  # the arm crossed a joint limit (the camera on an arm)
     "unreachable",  # the arm cannot reach the initial camera pose: nothing was simulated
+    "gravity_overload",  # an arm with dynamics: a joint's torque cannot hold it up
     "law_error",  # the law (one from outside the package, say) raised an exception
     "estimator_failed",  # the pose or homography estimate failed on a view the camera has
     "features_lost",  # a rendered camera's tracker lost a dot
