@@ -206,3 +206,30 @@ def test_a_condition_number_that_hardly_varies_is_drawn_as_the_constant_it_is():
     spread = plots.interaction_condition(ibvs)
     assert np.nanmax(spread) / np.nanmin(spread) >= plots.LOG_SPAN
     assert plots.condition_number(ibvs).axes[0].get_yscale() == "log"
+
+
+def test_an_arm_run_with_dynamics_adds_its_joints_and_torques_against_their_limits(tmp_path):
+    from drake_vs.config.scenario import Scenario
+    from drake_vs.presentation import arm_plots
+    from drake_vs.studies.arm import scaled_scene
+
+    scene = scaled_scene(Scenario(), 0.3)
+    result = run_task(
+        "ibvs", "optical-axis-rotation", 90.0, arm={"model": "panda", "dynamics": True},
+        target={"points_O": scene.target.points_O},
+        X_OD={"translation": scene.goal_pose().translation().tolist()})
+    paths = plots.write_plots(result, tmp_path)
+    assert {"joint_positions", "joint_torques"} <= {p.stem for p in paths}
+    figure = arm_plots.joint_positions(result)
+    lower = np.radians([-166.0031, -101.0010, -166.0031, -176.0012, -166.0031, -1.0027,
+                        -166.0031])
+    upper = np.radians([166.0031, 101.0010, 166.0031, -3.9992, 166.0031, 215.0024,
+                        166.0031])
+    for j, line in enumerate(figure.axes[0].get_lines()[:7]):
+        expected = (result.joint_positions[:, j] - lower[j]) / (upper[j] - lower[j])
+        np.testing.assert_allclose(line.get_ydata(), expected, atol=1e-5)
+    torques = arm_plots.joint_torques(result).axes[0].get_lines()
+    applied = [line for line in torques if line.get_linestyle() == "-"]
+    limits = [87.0] * 4 + [12.0] * 3
+    for j, line in enumerate(applied[:7]):
+        np.testing.assert_allclose(line.get_ydata(), result.joint_torques[:, j] / limits[j])
