@@ -260,8 +260,8 @@ def _figure(axis):
 def write_plots(result: RunResult, folder: Path, *, view_times: list[float] | None = None
                 ) -> list[Path]:
     """Every plot of the run as PNG and SVG in ``folder`` (atomic writes), on an arm its
-    joints' (drake_vs.presentation.arm_plots), and for a rendered camera its views at ``view_times`` (drake_vs.presentation.camera_views); the
-    paths."""
+    joints' (drake_vs.presentation.arm_plots), and for a rendered camera its views at
+    ``view_times`` (drake_vs.presentation.camera_views); the paths."""
     from drake_vs.presentation.arm_plots import arm_plots
     from drake_vs.presentation.camera_views import camera_views
 
