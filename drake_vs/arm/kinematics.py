@@ -9,13 +9,16 @@ from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSys
 
 from drake_vs.arm.mapping import damped_least_squares, differential_ik, dik_parameters
 from drake_vs.arm.model import ArmModel
+from drake_vs.arm.redundancy import gradient_projection, joint_limit_task, large_projection
+from drake_vs.config.arm import SECONDARY_TASKS
 from drake_vs.plant.kinematics import pose_state, state_prerequisites
 from drake_vs.plant.trial_stages import TrialStages
 
 
 class ArmKinematics(LeafSystem):
-    """Joint positions q as continuous state, q̇ from V_C by DLS or Drake's differential IK,
-    the camera pose by forward kinematics. A drop-in for CameraKinematics.
+    """Joint positions q as continuous state, q̇ from V_C by DLS or Drake's differential IK
+    (under DLS, on a redundant arm, optionally with a joint-limit avoidance in the task's null
+    space), the camera pose by forward kinematics. A drop-in for CameraKinematics.
 
     Ports:
 
@@ -31,11 +34,20 @@ class ArmKinematics(LeafSystem):
         mapping: "dls" or "dik" (see drake_vs.arm.mapping).
         dls_max_damping, dls_singular_value_threshold: the DLS damping (μ_max, σ₀).
         dik_time_step_s: the DIK position-limit time step.
+        secondary_task: "none", "gradient-projection" or "large-projection" (DLS only; see
+            drake_vs.arm.redundancy).
+        joint_limit_activation, joint_limit_smoothing, secondary_task_gain: the joint-limit
+            task's ρ, ρ₁ and gain (1/s).
+        large_projection_switch: the [low, high] norms of V_C of the large projection's
+            hand-over to the classical projector.
     """
 
     def __init__(self, *, model: ArmModel, q_initial: np.ndarray, mapping: str = "dls",
                  dls_max_damping: float = 0.05, dls_singular_value_threshold: float = 0.05,
-                 dik_time_step_s: float = 0.01) -> None:
+                 dik_time_step_s: float = 0.01, secondary_task: str = "none",
+                 joint_limit_activation: float = 0.1, joint_limit_smoothing: float = 0.3,
+                 secondary_task_gain: float = 2.0,
+                 large_projection_switch: tuple[float, float] = (1e-3, 1e-2)) -> None:
         super().__init__()
         self.trial_stages = TrialStages()  # as CameraKinematics's
         self._model = model
@@ -43,6 +55,16 @@ class ArmKinematics(LeafSystem):
         self._mapping = mapping
         self._dls = {"max_damping": dls_max_damping,
                      "threshold": dls_singular_value_threshold}
+        if secondary_task not in SECONDARY_TASKS:
+            raise ValueError(f"unknown secondary task {secondary_task!r}")
+        if secondary_task != "none" and mapping != "dls":
+            raise ValueError("a secondary task needs the DLS mapping")
+        self._secondary_task = secondary_task
+        self._joint_limit_task = {"activation": joint_limit_activation,
+                                  "smoothing": joint_limit_smoothing,
+                                  "gain": secondary_task_gain}
+        self._switch = {"switch_low": large_projection_switch[0],
+                        "switch_high": large_projection_switch[1]}
         self._dik = (dik_parameters(lower=model.position_lower, upper=model.position_upper,
                                     velocity_limit=model.velocity_upper,
                                     time_step_s=dik_time_step_s)
@@ -68,7 +90,14 @@ class ArmKinematics(LeafSystem):
         J = self._model.camera_jacobian(q)
         if self._dik is not None:
             return differential_ik(q, J, V_C, self._dik)
-        return damped_least_squares(J, V_C, **self._dls)
+        q_dot = damped_least_squares(J, V_C, **self._dls)
+        if self._secondary_task == "none":
+            return q_dot
+        z = joint_limit_task(q, self._model.position_lower, self._model.position_upper,
+                             **self._joint_limit_task)
+        if self._secondary_task == "gradient-projection":
+            return gradient_projection(J, q_dot, z)
+        return large_projection(J, V_C, q_dot, z, **self._switch)
 
     def _q(self, context) -> np.ndarray:
         return context.get_continuous_state_vector().CopyToVector()

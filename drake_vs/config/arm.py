@@ -10,6 +10,8 @@ from drake_vs.config.fields import fixed_pose
 from drake_vs.errors import ConfigError
 
 MAPPINGS = ("dls", "dik")
+# The secondary tasks in the camera task's null space (drake_vs/arm/redundancy.py).
+SECONDARY_TASKS = ("none", "gradient-projection", "large-projection")
 
 # The PUMA 560's goal configuration (degrees): chosen by a search over the joint space for
 # the one from which the most benchmark starting poses are reachable inside the limits,
@@ -71,6 +73,22 @@ class ArmConfig:
     # A joint counts as having reached its limit when its margin (a fraction of its range)
     # falls to this.
     limit_reached_margin: float = 1e-3
+    # A joint-limit avoidance in the null space of the camera's task, on a redundant arm
+    # (more than 6 joints) under DLS: "none"; "gradient-projection" (Liégeois 1977: the
+    # camera does not feel it); "large-projection" (Marey and Chaumette 2010: only the
+    # progress along the law's twist V_C is kept, which leaves the task more room).
+    secondary_task: str = "none"
+    # The joint-limit task's safe band: ρ of each joint's range in from either limit, in
+    # (0, 0.5); beyond it the task pushes the joint back.
+    joint_limit_activation: float = 0.1
+    # The joint-limit task's blend: it reaches its full rate ρ₁ ρ of the range beyond the
+    # band, ρ₁ in (0, 1].
+    joint_limit_smoothing: float = 0.3
+    # The joint-limit task's gain: the joint speed per radian beyond the band, 1/s.
+    secondary_task_gain: float = 2.0
+    # Large projection: the norms of V_C (its mixed units, m/s and rad/s) between which it
+    # hands over to the classical projector [low, high]: fully classical at or below low.
+    large_projection_switch: list[float] = dc.field(default_factory=lambda: [1e-3, 1e-2])
 
     def resolved_goal_deg(self) -> list[float] | None:
         """The goal configuration: the given one, else the bundled model's (None for a
@@ -104,6 +122,7 @@ class ArmConfig:
             value = getattr(self, name)
             if not (isinstance(value, numbers.Real) and math.isfinite(value) and value > 0):
                 raise ConfigError(f"arm.{name} must be a finite positive number, got {value!r}")
+        self._validate_secondary_task(num_joints)
         lists = {"goal_joint_positions_deg": self.resolved_goal_deg(),
                  "initial_joint_positions_deg": self.initial_joint_positions_deg,
                  "velocity_limits_deg_s": self.velocity_limits_deg_s}
@@ -127,3 +146,33 @@ class ArmConfig:
                         or not pair[0] < pair[1]):
                     raise ConfigError(f"arm.position_limits_deg[{i}] must be finite "
                                      f"[lower, upper] with lower < upper, got {pair}")
+
+    def _validate_secondary_task(self, num_joints: int | None) -> None:
+        """The secondary task's fields; on an arm of num_joints joints once known."""
+        if self.secondary_task not in SECONDARY_TASKS:
+            raise ConfigError(f"unknown arm.secondary_task {self.secondary_task!r}; choose "
+                              "one of: " + ", ".join(SECONDARY_TASKS))
+        ranges = {"joint_limit_activation": ("in (0, 0.5)", lambda v: 0.0 < v < 0.5),
+                  "joint_limit_smoothing": ("in (0, 1]", lambda v: 0.0 < v <= 1.0),
+                  "secondary_task_gain": ("> 0", lambda v: v > 0.0)}
+        for name, (words, inside) in ranges.items():
+            value = getattr(self, name)
+            if not (isinstance(value, numbers.Real) and math.isfinite(value) and inside(value)):
+                raise ConfigError(f"arm.{name} must be a finite number {words}, got {value!r}")
+        switch = self.large_projection_switch
+        if not (len(switch) == 2
+                and all(isinstance(v, numbers.Real) and math.isfinite(v) for v in switch)
+                and 0.0 <= switch[0] < switch[1]):
+            raise ConfigError("arm.large_projection_switch must be finite [low, high] with "
+                              f"0 <= low < high, got {switch}")
+        if self.secondary_task == "none":
+            return
+        if self.mapping == "dik":
+            raise ConfigError(f"arm.secondary_task {self.secondary_task!r} needs mapping: dls "
+                              "(Drake's differential IK takes its own joint-centering cost, "
+                              "not a null-space task)")
+        if num_joints is not None and num_joints <= 6:
+            raise ConfigError(f"arm.secondary_task {self.secondary_task!r} needs a redundant "
+                              f"arm: this one has {num_joints} joints, so the camera's 6 "
+                              "degrees of freedom leave no null space and the task would do "
+                              "nothing")

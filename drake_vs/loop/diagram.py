@@ -187,7 +187,11 @@ def _add_kinematics(builder: DiagramBuilder, scenario: Scenario, X_WD: RigidTran
         model=placement.model, q_initial=q_initial if q_initial is not None
         else placement.q_goal, mapping=arm.mapping, dls_max_damping=arm.dls_max_damping,
         dls_singular_value_threshold=arm.dls_singular_value_threshold,
-        dik_time_step_s=arm.dik_time_step_s))
+        dik_time_step_s=arm.dik_time_step_s, secondary_task=arm.secondary_task,
+        joint_limit_activation=arm.joint_limit_activation,
+        joint_limit_smoothing=arm.joint_limit_smoothing,
+        secondary_task_gain=arm.secondary_task_gain,
+        large_projection_switch=tuple(arm.large_projection_switch)))
     return kinematics, placement
 
 

@@ -1,12 +1,18 @@
 """Redundancy resolution on the 7-joint Panda: the null-space projector against scipy, the
-gradient projection and the large projection operator against their invariants, and the
-joint-limit task against hand-computed values."""
+gradient projection and the large projection operator against their invariants, the
+joint-limit task against hand-computed values, its configuration, and closed loops whose
+camera does not feel the null-space motion."""
+
+import math
 
 import numpy as np
 import pytest
 import scipy.linalg
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 
+import drake_vs
+from drake_vs import ConfigError
+from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.redundancy import (
     gradient_projection,
     joint_limit_task,
@@ -16,6 +22,10 @@ from drake_vs.arm.redundancy import (
 )
 from drake_vs.arm.setup import place_arm
 from drake_vs.config.arm import ArmConfig
+from drake_vs.config.scenario import Scenario, scenario_with
+from drake_vs.loop.checks import check_scenario
+from drake_vs.loop.diagram import check_buildable
+from drake_vs.studies.arm import scaled_scene
 
 
 @pytest.fixture(scope="module")
@@ -194,3 +204,134 @@ def test_the_task_is_continuous_at_its_edges(edge):
                         for s in (-1, 1))
         assert abs(above - below) <= 27 / 16 * 2.0 * 2 * h * (1 + 1e-6)
 
+
+# The system.
+
+def test_arm_kinematics_adds_the_projected_task(panda, rng):
+    """ArmKinematics's q̇: DLS alone with "none"; with gradient projection, the exact inverse
+    plus the null-space component of the joint-limit task, computed here with scipy."""
+    q = np.radians([0.0, -45.0, 0.0, -135.0, 0.0, 200.0, 150.0])  # joints 6 and 7 beyond
+    V_C = rng.normal(size=6)
+    J = panda.camera_jacobian(q)
+    assert np.linalg.svd(J, compute_uv=False)[-1] > 0.05  # DLS undamped: the exact inverse
+    z = joint_limit_task(q, panda.position_lower, panda.position_upper)
+    assert np.count_nonzero(z) == 2
+    n = scipy.linalg.null_space(J)[:, 0]
+    expected = {"none": exact_inverse(J, V_C),
+                "gradient-projection": exact_inverse(J, V_C) + n * (n @ z)}
+    for task, q_dot in expected.items():
+        system = ArmKinematics(model=panda, q_initial=q, secondary_task=task)
+        context = system.CreateDefaultContext()
+        system.GetInputPort("V_C").FixValue(context, V_C)
+        found = system.GetOutputPort("joint_velocities").Eval(context)
+        np.testing.assert_allclose(found, q_dot, atol=1e-9)
+
+
+# Configuration.
+
+METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
+
+
+def config_error(**arm) -> str:
+    """The one-line message of the ConfigError that checking the scenario (its fields, then
+    what building its loop needs) and run_task both raise (as tests/arm/test_bad_input.py)."""
+    with pytest.raises(ConfigError) as from_validate:
+        checked = scenario_with(method=METHOD, task=TASK, amount=AMOUNT, arm=arm)
+        check_scenario(checked)
+        check_buildable(checked)
+    with pytest.raises(ConfigError) as from_run:
+        drake_vs.run_task(METHOD, TASK, AMOUNT, arm=arm)
+    message = str(from_validate.value)
+    assert str(from_run.value) == message
+    assert message and "\n" not in message and "Traceback" not in message
+    return message
+
+
+@pytest.mark.parametrize(("arm", "field"), [
+    ({"secondary_task": "bogus"}, "arm.secondary_task"),
+    *[({"joint_limit_activation": v}, "arm.joint_limit_activation")
+      for v in (0.0, 0.5, -0.1, math.inf, math.nan)],
+    *[({"joint_limit_smoothing": v}, "arm.joint_limit_smoothing")
+      for v in (0.0, 1.01, -1.0, math.nan)],
+    *[({"secondary_task_gain": v}, "arm.secondary_task_gain")
+      for v in (0.0, -2.0, math.inf, math.nan)],
+    *[({"large_projection_switch": v}, "arm.large_projection_switch")
+      for v in ([1e-2, 1e-3], [1e-3, 1e-3], [-1e-3, 1e-2], [0.0, math.inf], [0.0, math.nan],
+                [1e-3], [1e-3, 1e-2, 1e-1])],
+])
+def test_invalid_secondary_task_fields_are_named(arm, field):
+    assert field in config_error(model="panda", **arm)
+
+
+@pytest.mark.parametrize("task", ["gradient-projection", "large-projection"])
+def test_a_secondary_task_on_a_six_joint_arm_is_refused(task):
+    message = config_error(secondary_task=task)  # the default PUMA 560
+    assert "arm.secondary_task" in message and "6 joints" in message
+    assert "null space" in message
+
+
+def test_a_secondary_task_under_differential_ik_is_refused():
+    message = config_error(model="panda", mapping="dik", secondary_task="gradient-projection")
+    assert "arm.secondary_task" in message and "differential IK" in message
+
+
+def test_the_defaults_are_off_and_valid():
+    config = ArmConfig(model="panda")
+    assert config.secondary_task == "none"
+    config.validate(7)
+    ArmConfig().validate(6)  # "none" is fine on the PUMA
+
+
+# Closed loops, in the arm study's scene. PBVS turns the camera 120° about its optical axis;
+# the start puts the Panda's joint 7 at 146.5°, beyond its safe band (≤ 132.8°).
+
+TIGHT = {"accuracy": 1e-10}
+
+
+def panda_run(secondary_task: str, **overrides):
+    scene = scaled_scene(Scenario(), 0.3)
+    return drake_vs.run_task(
+        "pbvs", "optical-axis-rotation", 120.0,
+        arm={"model": "panda", "secondary_task": secondary_task},
+        target={"points_O": scene.target.points_O},
+        X_OD={"translation": scene.goal_pose().translation().tolist()},
+        simulator_config=TIGHT, **overrides)
+
+
+def test_gradient_projection_converges_as_the_arm_without_it():
+    plain, projected = panda_run("none"), panda_run("gradient-projection")
+    assert plain.metrics.termination == projected.metrics.termination == "converged"
+    assert projected.metrics.time_to_convergence_s == pytest.approx(
+        plain.metrics.time_to_convergence_s, abs=1e-6)
+    assert projected.arm_metrics.max_tracking_error_linear_mps < 1e-9
+    assert projected.arm_metrics.max_tracking_error_angular_radps < 1e-9
+    # The joints took another path: joint 7 left its limit faster, at the same camera pose.
+    start = np.radians(146.5)
+    assert abs(plain.joint_positions[0, 6] - start) < np.radians(0.1)
+    np.testing.assert_allclose(projected.joint_positions[0], plain.joint_positions[0])
+    t = 0.2
+    joint_7 = [np.interp(t, run.t, run.joint_positions[:, 6]) for run in (plain, projected)]
+    assert joint_7[1] < joint_7[0] - np.radians(0.1)
+    assert np.abs(projected.joint_positions[-1] - plain.joint_positions[-1]).max() > 1e-3
+
+
+@pytest.mark.parametrize("horizon_s", [0.3, 1.5])
+def test_the_camera_does_not_feel_the_null_space_motion(horizon_s):
+    """At the same times the camera poses agree to integrator accuracy; the joints do not."""
+    plain, projected = (panda_run(task, horizon_s=horizon_s, stop_at_convergence=False)
+                        for task in ("none", "gradient-projection"))
+    assert plain.metrics.termination == projected.metrics.termination == "horizon"
+    assert plain.t[-1] == projected.t[-1] == pytest.approx(horizon_s, abs=1e-12)
+    np.testing.assert_allclose(projected.p_WC[-1], plain.p_WC[-1], atol=1e-8)
+    R = plain.R_WC[-1].T @ projected.R_WC[-1]
+    assert RotationMatrix(R).ToAngleAxis().angle() < 1e-7
+    # The camera did turn (by 120° (1 − e^(−λt)), λ = 1), the joints took different paths.
+    turned = RotationMatrix(plain.R_WC[0].T @ plain.R_WC[-1]).ToAngleAxis().angle()
+    assert turned == pytest.approx(np.radians(120.0) * (1 - math.exp(-horizon_s)), abs=1e-6)
+    assert np.abs(projected.joint_positions[-1] - plain.joint_positions[-1]).max() > 1e-3
+
+
+def test_large_projection_converges_and_gives_up_some_sideways_motion():
+    result = panda_run("large-projection")
+    assert result.metrics.termination == "converged", result.termination_message
+    assert result.arm_metrics.max_tracking_error_angular_radps > 1e-3
