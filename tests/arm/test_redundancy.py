@@ -338,3 +338,21 @@ def test_large_projection_converges_and_gives_up_some_sideways_motion():
     result = panda_run("large-projection")
     assert result.metrics.termination == "converged", result.termination_message
     assert result.arm_metrics.max_tracking_error_angular_radps > 1e-3
+
+
+def test_where_ibvs_takes_the_panda_to_a_limit_the_large_projection_converges():
+    """IBVS from the 60° general motion (the arm study's scene and Panda goal) drives joint 2
+    to its limit; with the joint-limit task in the large projection operator's room the run
+    converges, every joint inside its limits throughout."""
+    scene = scaled_scene(Scenario(), 0.3)
+    common = {"target": {"points_O": scene.target.points_O},
+              "X_OD": {"translation": scene.goal_pose().translation().tolist()}}
+    plain = drake_vs.run_task("ibvs", "general-motion", 60.0, arm={"model": "panda"}, **common)
+    assert plain.metrics.termination == "joint_limit"
+    assert plain.termination_message.startswith("joint2 reached its limit")
+    rescued = drake_vs.run_task("ibvs", "general-motion", 60.0,
+                                arm={"model": "panda", "secondary_task": "large-projection"},
+                                **common)
+    assert rescued.metrics.termination == "converged", rescued.termination_message
+    assert not rescued.arm_metrics.joint_limit_reached
+    assert rescued.arm_metrics.min_joint_limit_margin > 0.0
