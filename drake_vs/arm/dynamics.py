@@ -4,7 +4,7 @@
 V_C is mapped to joint velocities q̇_d as there, and a velocity loop tracks them by inverse
 dynamics (computed torque),
 
-    τ = M(q) K_v (q̇_d − v) + C(q, v) v − τ_g(q),         then clamped to |τᵢ| ≤ τ_max,i,
+    τ = M(q) K_v (q̇_d − v) + C(q, v) v − τ_g(q),         then clamped to abs(τᵢ) ≤ τ_max,i,
 
 Drake's ``InverseDynamics`` computing τ from the desired acceleration K_v (q̇_d − v) and
 Drake's ``Saturation`` clamping it, into the plant's applied generalized forces. The velocity

@@ -73,7 +73,7 @@ def max_speed_fraction(q_dot: np.ndarray, velocity_limit: np.ndarray) -> float:
 
 
 def saturated_time_fraction(t: np.ndarray, requested: np.ndarray, limit: np.ndarray) -> float:
-    """The fraction of [t₀, t_end] in which some |requested τᵢ| > τ_max,i, each step counted
+    """The fraction of [t₀, t_end] in which some abs(requested τᵢ) > τ_max,i, each step counted
     by the state at its end (the logged sample), over the steps taken."""
     if len(t) < 2 or t[-1] <= t[0]:
         return 0.0
@@ -82,7 +82,7 @@ def saturated_time_fraction(t: np.ndarray, requested: np.ndarray, limit: np.ndar
 
 
 def torque_over_limit(requested: np.ndarray, limit: np.ndarray) -> tuple[float, float]:
-    """(N·m, 1): the largest |τᵢ| − τ_max,i (0 if none exceeds) and max |τᵢ| / τ_max,i."""
+    """(N·m, 1): the largest abs(τᵢ) − τ_max,i (0 if none exceeds) and max abs(τᵢ) / τ_max,i."""
     excess = np.abs(requested) - limit
     return float(max(0.0, np.max(excess))), float(np.max(np.abs(requested) / limit))
 

@@ -49,7 +49,7 @@ def joint_limit_task(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, *,
     [lowerᵢ + ρΔᵢ, upperᵢ − ρΔᵢ] (ρ = ``activation``); dᵢ is how far qᵢ lies beyond it
     (signed: positive above, negative below, 0 inside), and
 
-        zᵢ = −gain · dᵢ · s(|dᵢ| / (ρ₁ ρ Δᵢ))
+        zᵢ = −gain · dᵢ · s(abs(dᵢ) / (ρ₁ ρ Δᵢ))
 
     with s the smooth step (``smooth_step``) and ρ₁ = ``smoothing``: z is continuous, zero in
     the band, and pushes each joint back towards it, at the full rate gain · dᵢ once the joint
@@ -88,14 +88,14 @@ def twist_norm_switch(norm: float, low: float, high: float) -> float:
 def large_projection(J: np.ndarray, V_C: np.ndarray, q_dot_main: np.ndarray,
                      z: np.ndarray, *, switch_low: float = 1e-3,
                      switch_high: float = 1e-2) -> np.ndarray:
-    """q̇ = q̇_main + P_λ z, Marey and Chaumette's large projection operator on ‖V_C‖.
+    """q̇ = q̇_main + P_lambda z, Marey and Chaumette's large projection operator on ‖V_C‖.
 
-    With J_V = V_Cᵀ J / ‖V_C‖ (1 × n), the projector P_‖V‖ = I − J_Vᵀ J_V / (J_V J_Vᵀ) (rank
-    n − 1) keeps ‖V_C‖'s rate: V_Cᵀ J P_‖V‖ = 0. It is undefined at V_C = 0, so near
+    With J_V = V_Cᵀ J / ‖V_C‖ (1 × n), the projector P_V = I − J_Vᵀ J_V / (J_V J_Vᵀ) (rank
+    n − 1) keeps ‖V_C‖'s rate: V_Cᵀ J P_V = 0. It is undefined at V_C = 0, so near
     convergence it gives way to the classical P (``null_space_projector``), as Marey and
     Chaumette do:
 
-        P_λ = λ P_‖V‖ + (1 − λ) P,   λ = ``twist_norm_switch(‖V_C‖, switch_low, switch_high)``.
+        P_lambda = λ P_V + (1 − λ) P,   λ = ``twist_norm_switch(‖V_C‖, switch_low, switch_high)``.
 
     Then V_Cᵀ J q̇ = V_Cᵀ J q̇_main (the progress along the commanded twist is kept; the
     camera gives up the sideways motion), and at or below ``switch_low`` J q̇ = J q̇_main.

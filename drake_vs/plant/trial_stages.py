@@ -69,10 +69,11 @@ class TrialStages:
         self._accepted = (time_s, state)
 
     def _at_accepted_state(self, context, state: np.ndarray | None) -> bool:
+        if self._accepted is None or context.get_time() != self._accepted[0]:
+            return False
         if state is None:
             state = context.get_continuous_state_vector().CopyToVector()
-        return (self._accepted is not None and context.get_time() == self._accepted[0]
-                and np.array_equal(state, self._accepted[1]))
+        return np.array_equal(state, self._accepted[1])
 
     def derivatives(self, context, rate: Callable[[], np.ndarray], size: int,
                     state: np.ndarray | None = None) -> np.ndarray:

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from drake_vs.files import write_text_atomically
+from drake_vs.presentation.redundancy_report import redundancy_figures, redundancy_report
 from drake_vs.presentation.rendered_report import rendered_figures, rendered_report
 from drake_vs.presentation.reproduce import arm_report_figures, benchmark_report
 from drake_vs.presentation.study_reports import (
@@ -41,6 +42,7 @@ REPORTS: dict[str, Callable[[Any, Any, Path], list[Path]]] = {
     "domain": _figures_and_report(domain_figures, domain_report, "domain"),
     "robustness": _figures_and_report(robustness_figures, robustness_report, "robustness"),
     "rendered": _figures_and_report(rendered_figures, rendered_report, "rendered"),
+    "redundancy": _figures_and_report(redundancy_figures, redundancy_report, "redundancy"),
 }
 
 

@@ -21,12 +21,14 @@ from drake_vs.errors import ConfigError, did_you_mean
 from drake_vs.studies.arm import ArmResults, run_arm_study
 from drake_vs.studies.benchmark import Study, StudyResults, execute, load_study
 from drake_vs.studies.domain import DomainStudy, run_domain_study
+from drake_vs.studies.redundant_arm import RedundantArmStudy
 from drake_vs.studies.rendered import RenderedStudy
 from drake_vs.studies.robustness import RobustnessStudy, run_robustness_study
-from drake_vs.studies.study_file import StudyFile, load_study_file
+from drake_vs.studies.study_file import DASK_STUDIES, StudyFile, load_study_file
 from drake_vs.studies.tables import (
     ARM_TABLE_COLUMNS,
     DOMAIN_COLUMNS,
+    REDUNDANCY_COLUMNS,
     RENDERED_COLUMNS,
     ROBUSTNESS_COLUMNS,
     TABLE_COLUMNS,
@@ -102,7 +104,7 @@ def _study_file_loader(section: str, default: Callable[[], Any]) -> Callable[...
              ) -> StudyFile:
         study = load_study_file(filename=filename, data=data,
                                 defaults=StudyFile(**{section: default()}))
-        others = {name: None for name in ("domain", "robustness", "rendered") if name != section}
+        others = {name: None for name in DASK_STUDIES if name != section}
         return dc.replace(study, **others)
 
     return load
@@ -139,6 +141,11 @@ STUDY_KINDS: dict[str, StudyKind] = {kind.name: kind for kind in (
               "Dask", _study_file_loader("rendered", RenderedStudy),
               _condition_runner("rendered"),
               lambda rows: [Table("runs.csv", RENDERED_COLUMNS, rows)], "rendered"),
+    StudyKind("redundancy", "every law on the PUMA and the 7-joint Panda, kinematic and with "
+              "dynamics, without and with a joint-limit task, on Dask",
+              _study_file_loader("redundancy", RedundantArmStudy),
+              _condition_runner("redundancy"),
+              lambda rows: [Table("runs.csv", REDUNDANCY_COLUMNS, rows)], "redundancy"),
 )}
 
 
@@ -156,5 +163,4 @@ def study_kind(name: str) -> StudyKind:
 
 def kinds_in(study: StudyFile) -> list[str]:
     """The Dask studies that a study file names, in the order they run."""
-    return [name for name in ("domain", "robustness", "rendered")
-            if getattr(study, name) is not None]
+    return [name for name in DASK_STUDIES if getattr(study, name) is not None]

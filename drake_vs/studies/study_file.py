@@ -8,15 +8,19 @@ from drake_vs.config.yaml_layers import layer_yaml
 from drake_vs.errors import ConfigError
 from drake_vs.studies.dask_cluster import DaskConfig
 from drake_vs.studies.domain import DomainStudy
+from drake_vs.studies.redundant_arm import RedundantArmStudy
 from drake_vs.studies.rendered import RenderedStudy
 from drake_vs.studies.robustness import RobustnessStudy
 from drake_vs.studies.sweeps import yaml_texts
 
+# The studies a study file may hold, in the order they run.
+DASK_STUDIES = ("domain", "robustness", "rendered", "redundancy")
+
 
 @dc.dataclass
 class StudyFile:
-    """A convergence-domain study, a robustness study and/or a rendered-camera study, and
-    their Dask set-up."""
+    """A convergence-domain study, a robustness study, a rendered-camera study and/or the
+    redundant-arm study, and their Dask set-up."""
 
     # A convergence-domain study (docs/studies/domain.md); None to leave it out (give it,
     # robustness, or both).
@@ -26,6 +30,9 @@ class StudyFile:
     # The rendered-camera study, analytic against rendered images
     # (docs/studies/rendered.md); None to leave it out.
     rendered: RenderedStudy | None = None
+    # Every law on the PUMA 560 and the Panda, kinematic and with dynamics, without and with
+    # a joint-limit task (docs/studies/redundancy.md); None to leave it out.
+    redundancy: RedundantArmStudy | None = None
     # Where and how the studies run: a local Dask cluster by default, or a scheduler's.
     dask: DaskConfig = dc.field(default_factory=DaskConfig)
 
@@ -33,15 +40,17 @@ class StudyFile:
         """Raise ConfigError naming the first invalid field of either study or of dask,
         before either study runs."""
         check_fields(self)
-        if self.domain is None and self.robustness is None and self.rendered is None:
-            raise ConfigError("the study names no study: give domain:, robustness: and/or "
-                              "rendered:")
+        if all(getattr(self, name) is None for name in DASK_STUDIES):
+            raise ConfigError("the study names no study: give domain:, robustness:, "
+                              "rendered: and/or redundancy:")
         if self.domain is not None:
             self.domain.validate(prefix="domain.")
         if self.robustness is not None:
             self.robustness.validate(prefix="robustness.")
         if self.rendered is not None:
             self.rendered.validate(prefix="rendered.")
+        if self.redundancy is not None:
+            self.redundancy.validate(prefix="redundancy.")
         self.dask.validate()
 
 
