@@ -1,4 +1,4 @@
-"""The paper's claim on a redundant arm with dynamics: every law from three starts of each
+"""The paper's claim on a redundant arm with dynamics: every law from five starts of each
 task with the camera on the PUMA 560 and on the Franka Emika Panda, kinematic and with
 dynamics, without and with a joint-limit task in the null space, on Dask
 (drake_vs/studies/redundant_arm.py lists the arms).

@@ -49,7 +49,8 @@ def redundancy_figures(study: RedundantArmStudy, rows: list[dict], folder: Path
         axis.set_ylabel(f"fraction {ylabel}\n(reachable starts, 95 %)", fontsize=8)
         axis.set_ylim(0, 1.05)
     axes[1].set_xticks(x, [style.law_label(m) for m in study.methods], fontsize=8)
-    axes[0].legend(fontsize=7, ncols=4, loc="upper left")
+    handles, names = axes[0].get_legend_handles_labels()
+    figure.legend(handles, names, loc="outside upper center", ncols=4, fontsize=7)
     return style.save_figure(figure, Path(folder) / "redundancy")
 
 
@@ -80,8 +81,13 @@ def keeps_its_advantage(summaries: list[ArmSummary], condition: str, methods: li
              for s in others]
     apart = all(mine.interval[1] < s.reached_limit.interval[0] for s in others)
     fewer = all(mine.fraction < s.reached_limit.fraction for s in others)
+    more = [style.law_name(s.method) for s in others if mine.fraction > s.reached_limit.fraction]
+    tied = [style.law_name(s.method) for s in others
+            if mine.fraction == s.reached_limit.fraction]
     verdict = ("yes: its 95 % interval lies below theirs" if apart else
-               "fewer, but the intervals overlap" if fewer else "no")
+               "fewer, but the intervals overlap" if fewer else
+               f"no: more often than {', '.join(more)}" if more else
+               f"no: as often as {', '.join(tied)}")
     return (f"{condition}: the shortest-path law reached a joint limit in "
             f"{mine.count}/{mine.runs} runs, against {', '.join(parts)} — {verdict}")
 

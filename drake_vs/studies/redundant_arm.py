@@ -1,5 +1,5 @@
 """The paper's claim on a redundant arm with dynamics (docs/studies/redundancy.md): every law
-from a few starts of each task, with the camera on the PUMA 560 and on the Franka Emika
+from five starts of each task, with the camera on the PUMA 560 and on the Franka Emika
 Panda, kinematic and with dynamics, without and with a joint-limit task in the null space.
 
 It is a robustness study whose conditions are arms: each is YAML text of ``arm`` fields over
@@ -38,12 +38,12 @@ def _default_conditions() -> list[Condition]:
 
 
 def _default_starts() -> list[TaskSweep]:
-    return [TaskSweep("optical-axis-rotation", [60.0, 120.0, 150.0]),
+    return [TaskSweep("optical-axis-rotation", [60.0, 90.0, 120.0, 150.0, 175.0]),
             TaskSweep("optical-axis-translation",
-                      [round(SCENE_SCALE * v, 6) for v in (-0.8, -0.4, 0.6)]),
-            TaskSweep("y-axis-rotation", [20.0, 30.0, 40.0]),
-            TaskSweep("feature-plane-rotation", [30.0, 45.0, 60.0]),
-            TaskSweep("general-motion", [30.0, 45.0, 60.0])]
+                      [round(SCENE_SCALE * v, 6) for v in (-0.9, -0.6, -0.3, 0.3, 0.6)]),
+            TaskSweep("y-axis-rotation", [20.0, 30.0, 40.0, 50.0, 60.0]),
+            TaskSweep("feature-plane-rotation", [20.0, 35.0, 50.0, 65.0, 80.0]),
+            TaskSweep("general-motion", [20.0, 35.0, 50.0, 65.0, 80.0])]
 
 
 def _default_scenario() -> Scenario:
@@ -58,7 +58,7 @@ class RedundantArmStudy(RobustnessStudy):
     # scaled by 0.3: target, goal distance); each arm is layered on it.
     scenario: Scenario = dc.field(default_factory=_default_scenario)
     # The starting poses, as tasks and their amounts (metres in the scaled scene); by default
-    # three of each task.
+    # five of each task, across its benchmark sweep.
     starts: list[TaskSweep] = dc.field(default_factory=_default_starts)
     # The arms, as YAML text of Scenario fields (an ``arm:``); by default the PUMA 560 and
     # the Panda, kinematic and with dynamics, without a secondary task, with gradient

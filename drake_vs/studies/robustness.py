@@ -130,6 +130,13 @@ class RobustnessStudy:
                 for method in self.methods:
                     check_scenario(base, name, method=method, task=sweep.task,
                                    amount=sweep.resolved_amounts()[0])
+            if base.arm is not None:  # its model, limits and goal: what only loading tells
+                from drake_vs.loop.diagram import arm_placement_for
+
+                try:
+                    arm_placement_for(base)
+                except ConfigError as error:
+                    raise ConfigError(f"{name}: {error}") from None
             bases.append((condition, base))
         return bases
 

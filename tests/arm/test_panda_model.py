@@ -2,7 +2,6 @@
 computed here independently: the modified Denavit–Hartenberg chain, the joint limits, and the
 masses of Gaz et al. (2019), typed in from the papers, not read from the model file."""
 
-import math
 from importlib import resources
 from pathlib import Path
 
@@ -11,36 +10,16 @@ import pytest
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
+from support.panda_dh import flange_by_dh
 
 from drake_vs.arm.model import ArmModel
 
 MODEL = Path(str(resources.files("drake_vs") / "models" / "panda.urdf"))
-# Franka Emika's modified DH table: (a_{i-1}, d_i, alpha_{i-1}); then the flange.
-DH = [(0.0, 0.333, 0.0), (0.0, 0.0, -math.pi / 2), (0.0, 0.316, math.pi / 2),
-      (0.0825, 0.0, math.pi / 2), (-0.0825, 0.384, -math.pi / 2), (0.0, 0.0, math.pi / 2),
-      (0.088, 0.0, math.pi / 2)]
-FLANGE_D = 0.107
 LOWER = np.array([-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973])
 UPPER = np.array([2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973])
 SPEED = np.array([2.175] * 4 + [2.61] * 3)
 TORQUE = np.array([87.0] * 4 + [12.0] * 3)
 MASS = [4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522]
-
-
-def craig(a: float, d: float, alpha: float, theta: float) -> np.ndarray:
-    """Rx(alpha) Tx(a) Rz(theta) Tz(d), the modified DH link transform (Craig, eq. 3.6)."""
-    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
-    return np.array([[ct, -st, 0.0, a],
-                     [st * ca, ct * ca, -sa, -sa * d],
-                     [st * sa, ct * sa, ca, ca * d],
-                     [0.0, 0.0, 0.0, 1.0]])
-
-
-def flange_by_dh(q: np.ndarray) -> np.ndarray:
-    T = np.eye(4)
-    for (a, d, alpha), theta in zip(DH, q, strict=True):
-        T = T @ craig(a, d, alpha, theta)
-    return T @ craig(0.0, FLANGE_D, 0.0, 0.0)
 
 
 @pytest.fixture(scope="module")

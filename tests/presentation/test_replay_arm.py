@@ -322,3 +322,31 @@ def test_the_camera_view_rides_on_the_frustums_image_plane():
         assert X_CP[:3, 3] / X_CP[2, 3] == pytest.approx([*expected, 1.0], abs=1e-9)
         assert X_CP[2, 3] == pytest.approx(FRUSTUM_DEPTH_M)
     assert checked > len(poses[point]) // 2
+
+
+def test_the_replay_draws_the_panda_where_its_dh_table_puts_its_links():
+    from support.panda_dh import link_poses
+
+    from drake_vs.config.scenario import Scenario
+    from drake_vs.studies.arm import scaled_scene
+
+    scene = scaled_scene(Scenario(), 0.3)
+    run = run_task("shortest-path", "general-motion", 40.0, arm={"model": "panda"},
+                   target={"points_O": scene.target.points_O},
+                   X_OD={"translation": scene.goal_pose().translation().tolist()})
+    found = commands(replay_html([run]))
+    root = "/laws/0_shortest-path/arm"
+    X_WB = static_transforms(found)[f"{root}/base_link"]
+    # The base the set-up must find: the goal configuration puts the camera at the goal.
+    X_FC = run.scenario.arm.X_FC.GetDeterministicValue().GetAsMatrix4()
+    X_BC = link_poses(np.eye(4), np.radians(run.scenario.arm.resolved_goal_deg()))[-1] @ X_FC
+    np.testing.assert_allclose(
+        X_WB, run.scenario.goal_pose().GetAsMatrix4() @ np.linalg.inv(X_BC), atol=1e-9)
+    poses = animated_poses(found)
+    names = [*(f"link{i}" for i in range(1, 8)), "flange"]
+    for frame in (0, 15, 45):
+        q = np.array([np.interp(frame / 30, run.t, run.joint_positions[:, j])
+                      for j in range(7)])
+        for name, X in zip(names, link_poses(X_WB, q), strict=True):
+            np.testing.assert_allclose(poses[f"{root}/{name}"][frame], X, atol=1e-9,
+                                       err_msg=f"{name} at frame {frame}")
