@@ -44,6 +44,8 @@ ROBUSTNESS_CONDITIONS = ["ideal", "noise 1.0 px @ 30 Hz", "latency 2 frames @ 30
                          "focal +5%", "principal point +10 px", "d* estimate ×0.5"]
 RENDERED = ("{rendered: {methods: [shortest-path], starts: [{task: general-motion, "
             "amounts: [20]}, {task: y-axis-rotation, amounts: [30]}]}}")
+REDUNDANCY = ("{redundancy: {methods: [shortest-path, ibvs, partitioned], starts: [{task: "
+              "optical-axis-rotation, amounts: [150]}, {task: general-motion, amounts: [65]}]}}")
 ARM = ("{methods: [shortest-path, ibvs, partitioned], paper_methods: [shortest-path], "
        "tasks: [{task: optical-axis-rotation, amounts: [30, 90, 150]}, {task: general-motion, "
        "amounts: [40]}], arm: {random_poses: 20}}")
@@ -177,6 +179,12 @@ def draw_rendered(folder: Path) -> list[Path]:
     return _dask_study("rendered", study_kind("rendered").load(data=RENDERED), folder)
 
 
+def draw_redundancy(folder: Path) -> list[Path]:
+    from drake_vs.studies.kinds import study_kind
+
+    return _dask_study("redundancy", study_kind("redundancy").load(data=REDUNDANCY), folder)
+
+
 def draw_arm(folder: Path) -> list[Path]:
     from drake_vs.api import run_study
     from drake_vs.studies.benchmark import load_study
@@ -194,6 +202,7 @@ SETS: dict[str, tuple[Callable[[Path], list[Path]], str]] = {
     "robustness-study": (draw_robustness, f"{ROBUSTNESS} {ROBUSTNESS_CONDITIONS}"),
     "rendered-study": (draw_rendered, RENDERED),
     "arm-study": (draw_arm, ARM),
+    "redundancy-study": (draw_redundancy, REDUNDANCY),
 }
 
 

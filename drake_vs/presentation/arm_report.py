@@ -104,6 +104,17 @@ def claim_verdict(rows: list[dict], methods: list[str]) -> tuple[str, str, str]:
     return measured, "yes" if avoids_mostly and fewer_than_complex else "no", "; ".join(why)
 
 
+def _arm_words(arm) -> str:
+    """The arm of the study, with the source of its model, in words."""
+    if arm.model_file:
+        return f"the arm of `{arm.model_file}`"
+    if arm.model == "panda":
+        return ("a Franka Emika Panda (`drake_vs/models/panda.urdf`: Franka's modified DH "
+                "table and limits, Gaz et al.'s inertias)")
+    return ("a PUMA 560 (`drake_vs/models/puma560.urdf`: Corke and Armstrong-Hélouvry's DH "
+            "parameters, the Robotics Toolbox joint limits)")
+
+
 def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figure: str,
                 wall_time_s: float, ran: int) -> list[str]:
     """The report's section: set-up, the claim's verdict, a table per law."""
@@ -115,8 +126,7 @@ def arm_section(arm_study: ArmStudy, rows: list[dict], methods: list[str], figur
         "The paper argues that image-based and partitioned laws take the robot to its joint "
         "limits while the shortest-path law \"avoids the limits in most cases\" (abstract, "
         "Secs. I and VII), without measuring it. Here every law runs with the camera on the "
-        "flange of a PUMA 560 (`drake_vs/models/puma560.urdf`: Corke and Armstrong-Hélouvry's "
-        "DH parameters, the Robotics Toolbox joint limits), the camera 5 cm out along the "
+        f"flange of {_arm_words(arm)}, the camera 5 cm out along the "
         f"flange axis; the goal configuration is ({goal})° and the base is placed so that it "
         "puts the camera at the goal pose. Joint velocities come from the law's twist by "
         "damped least squares (exact away from singularities); the limits are not enforced, "
