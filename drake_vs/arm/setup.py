@@ -59,6 +59,11 @@ def _model(config: ArmConfig) -> ArmModel:
                          X_FC=config.X_FC.GetDeterministicValue())
     except ArmModelError as error:
         raise ArmSetupError(str(error)) from None
+    if model.num_joints < 6:
+        raise ArmSetupError(
+            f"arm.model_file: {model_file} has {model.num_joints} joint"
+            f"{'s' if model.num_joints > 1 else ''}; the camera's 6 degrees of freedom need "
+            "at least 6")
     try:
         config.validate(model.num_joints)
     except ValueError as error:
@@ -97,7 +102,7 @@ def check_dynamics(model: ArmModel) -> None:
         if np.isnan(limit):
             raise ArmSetupError(
                 f"arm.torque_limits_Nm: {model.model_file.name} gives {name} no torque limit "
-                "(no actuator with an effort limit); give arm.torque_limits_Nm")
+                "(no actuator, or an effort limit of 0); give arm.torque_limits_Nm")
         if not (np.isfinite(limit) and limit > 0):
             raise ArmSetupError(
                 f"arm.torque_limits_Nm: {name}'s torque limit in {model.model_file.name} is "

@@ -205,3 +205,17 @@ def test_a_model_file_without_a_goal_configuration_is_named(tmp_path):
 
     message = config_error(model_file=str(bundled_model_file("panda")))
     assert "arm.goal_joint_positions_deg" in message and "7 angles" in message
+
+
+def test_a_model_with_fewer_than_six_joints_is_named(tmp_path):
+    joints = "".join(
+        f'<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{i - 1}"/>'
+        f'<child link="l{i}"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" velocity="1" effort="1"/></joint>' for i in range(1, 4))
+    path = tmp_path / "three_joints.urdf"
+    path.write_text(f'<robot name="r"><link name="l0"/>{joints}<link name="flange"/>'
+                    '<joint name="f" type="fixed"><parent link="l3"/><child link="flange"/>'
+                    '</joint></robot>')
+    message = config_error(model_file=str(path), goal_joint_positions_deg=[0.0] * 3)
+    assert "arm.model_file" in message and "has 3 joints" in message
+    assert "at least 6" in message

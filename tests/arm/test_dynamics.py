@@ -2,8 +2,6 @@
 against independent computations — forward dynamics, the potential energy's gradient, the
 kinematic arm's camera path as the gain grows — and its bad input."""
 
-import shutil
-
 import numpy as np
 import pytest
 
@@ -140,9 +138,22 @@ def test_a_model_file_without_torque_limits_is_named(tmp_path):
     message = message_of(model_file=str(path), goal_joint_positions_deg=goal.tolist(),
                          dynamics=True)
     assert "arm.torque_limits_Nm" in message and "no torque limit" in message
-    shutil.rmtree(tmp_path)
 
 
 @pytest.mark.parametrize("gain", [0.0, -5.0, float("nan")])
 def test_a_bad_velocity_gain_is_named(gain):
     assert "arm.velocity_gain" in message_of(model="panda", dynamics=True, velocity_gain=gain)
+
+
+@pytest.mark.parametrize(("effort", "said"), [("0", "no torque limit"),
+                                              ("-5", "negative effort limit")])
+def test_a_zero_or_negative_torque_limit_in_a_model_file_is_named(tmp_path, effort, said):
+    text = bundled_model_file("panda").read_text()
+    first = text.index('effort="87.0"')
+    path = tmp_path / "panda_bad_effort.urdf"
+    path.write_text(text[:first] + f'effort="{effort}"' + text[first + len('effort="87.0"'):])
+    goal = np.degrees(place_arm(ArmConfig(model="panda"), X_WD=SCENE.goal_pose()).q_goal)
+    message = message_of(model_file=str(path), goal_joint_positions_deg=goal.tolist(),
+                         dynamics=True)
+    assert said in message and ("arm.torque_limits_Nm" in message
+                                or "arm.model_file" in message)
