@@ -138,9 +138,5 @@ def redundancy_report(study: RedundantArmStudy, rows: list[dict], figures: list[
     lines += ["", "## Does the joint-limit task rescue IBVS and the partitioned law?", ""]
     lines += rescues(summaries, study) or ["- not judged: no Panda arm without and with a "
                                            "secondary task, or neither law"]
-    lines += ["", "Arms (Scenario fields over the set-up):", ""]
-    lines += [f"- {style.markdown_text(c.label)}: {style.markdown_text(c.overrides or '{}')}"
-              for c in study.conditions]
-    lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
-                                       if p.suffix == ".png"] + [""]
+    lines += style.conditions_and_figures("Arms", study.conditions, figures)
     return "\n".join(lines)

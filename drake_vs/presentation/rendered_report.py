@@ -93,11 +93,7 @@ def rendered_report(study: RenderedStudy, rows: list[dict], figures: list[Path])
                 f"{lost} | {_cell(time, '')} | {_cell(final, 'mm', 1e3)} | "
                 f"{_cell(median, 'px')} | {_cell(p95, 'px')} |")
     lines += ["", "## What changed", "", *_changes(study, rows)]
-    lines += ["", "Cameras (Scenario fields over the set-up):", ""]
-    lines += [f"- {style.markdown_text(c.label)}: {style.markdown_text(c.overrides or '{}')}"
-              for c in study.conditions]
-    lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
-                                       if p.suffix == ".png"] + [""]
+    lines += style.conditions_and_figures("Cameras", study.conditions, figures)
     return "\n".join(lines)
 
 

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from drake_vs.presentation.style import (
+    conditions_and_figures,
     counted,
     figure_text,
     law_cell,
@@ -176,9 +177,5 @@ def robustness_report(study: RobustnessStudy, rows: list[dict], figures: list[Pa
             median = f"{np.median(times):.2f}" if times else "—"
             cells.append(f"{len(times)}/{len(mine)}, {median}")
         lines.append(f"| {markdown_text(condition.label)} | " + " | ".join(cells) + " |")
-    lines += ["", "Conditions (Scenario fields over the set-up):", ""]
-    lines += [f"- {markdown_text(c.label)}: {markdown_text(c.overrides or '{}')}"
-              for c in study.conditions]
-    lines += ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})" for p in figures
-                                       if p.suffix == ".png"] + [""]
+    lines += conditions_and_figures("Conditions", study.conditions, figures)
     return "\n".join(lines)

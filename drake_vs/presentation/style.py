@@ -138,3 +138,13 @@ def save_figure(figure, stem: Path, *, dpi: int = 120) -> list[Path]:
 def counted(number: int, noun: str) -> str:
     """"1 law", "3 laws": a count and its noun (a regular plural)."""
     return f"{number} {noun}" + ("" if number == 1 else "s")
+
+
+def conditions_and_figures(what: str, conditions: list, figures: list[Path]) -> list[str]:
+    """A condition study's report's last lines: each condition's Scenario fields (under the
+    heading ``what``, e.g. "Cameras"), then links to its PNG figures."""
+    lines = ["", f"{what} (Scenario fields over the set-up):", ""]
+    lines += [f"- {markdown_text(c.label)}: {markdown_text(c.overrides or '{}')}"
+              for c in conditions]
+    return lines + ["", "## Figures", ""] + [f"- [{p.name}](figures/{p.name})"
+                                            for p in figures if p.suffix == ".png"] + [""]

@@ -6,37 +6,22 @@ import math
 
 import numpy as np
 import pytest
+from support.arm_errors import config_error
 
 import drake_vs
 import drake_vs.cli
 from drake_vs import ConfigError
 from drake_vs.config.scenario import scenario_with
-from drake_vs.loop.checks import check_scenario
-from drake_vs.loop.diagram import check_buildable
 
+# The run of config_error (support.arm_errors).
 METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
-GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]  # ArmConfig's default goal
+GOAL_DEG = [0.0, 10.0, -190.0, 75.0, 70.0, 90.0]  # the PUMA 560's default goal
 # Corke's PUMA 560 limits, degrees.
 LIMITS_DEG = [[-160, 160], [-45, 225], [-225, 45], [-110, 170], [-100, 100], [-266, 266]]
 
 
 def scenario(**arm):
     return scenario_with(method=METHOD, task=TASK, amount=AMOUNT, arm=arm)
-
-
-def config_error(**arm) -> str:
-    """The message of the ConfigError that both checking the scenario (its fields, then what
-    building its loop needs) and run_task raise."""
-    with pytest.raises(ConfigError) as from_validate:
-        checked = scenario(**arm)
-        check_scenario(checked)
-        check_buildable(checked)
-    with pytest.raises(ConfigError) as from_run:
-        drake_vs.run_task(METHOD, TASK, AMOUNT, arm=arm)
-    message = str(from_validate.value)
-    assert str(from_run.value) == message
-    assert message and "\n" not in message and "Traceback" not in message
-    return message
 
 
 @pytest.mark.parametrize("text", ["<robot name='r'><link name=", "not a model at all <<<", ""])

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import scipy.linalg
 from pydrake.math import RigidTransform, RotationMatrix
+from support.arm_errors import config_error
 
 import drake_vs
-from drake_vs import ConfigError
 from drake_vs.arm.kinematics import ArmKinematics
 from drake_vs.arm.redundancy import (
     gradient_projection,
@@ -22,9 +22,7 @@ from drake_vs.arm.redundancy import (
 )
 from drake_vs.arm.setup import place_arm
 from drake_vs.config.arm import ArmConfig
-from drake_vs.config.scenario import Scenario, scenario_with
-from drake_vs.loop.checks import check_scenario
-from drake_vs.loop.diagram import check_buildable
+from drake_vs.config.scenario import Scenario
 from drake_vs.studies.arm import scaled_scene
 
 
@@ -229,22 +227,8 @@ def test_arm_kinematics_adds_the_projected_task(panda, rng):
 
 # Configuration.
 
-METHOD, TASK, AMOUNT = "pbvs", "optical-axis-rotation", 30
 
 
-def config_error(**arm) -> str:
-    """The one-line message of the ConfigError that checking the scenario (its fields, then
-    what building its loop needs) and run_task both raise (as tests/arm/test_bad_input.py)."""
-    with pytest.raises(ConfigError) as from_validate:
-        checked = scenario_with(method=METHOD, task=TASK, amount=AMOUNT, arm=arm)
-        check_scenario(checked)
-        check_buildable(checked)
-    with pytest.raises(ConfigError) as from_run:
-        drake_vs.run_task(METHOD, TASK, AMOUNT, arm=arm)
-    message = str(from_validate.value)
-    assert str(from_run.value) == message
-    assert message and "\n" not in message and "Traceback" not in message
-    return message
 
 
 @pytest.mark.parametrize(("arm", "field"), [
