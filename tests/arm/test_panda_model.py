@@ -66,3 +66,21 @@ def test_arm_model_panda_selects_the_bundled_panda_at_its_goal_configuration():
     np.testing.assert_allclose(placement.model.X_WC(placement.q_goal).GetAsMatrix4(),
                                X_WD.GetAsMatrix4(), atol=1e-12)
     np.testing.assert_allclose(placement.model.position_upper, UPPER)
+
+
+def test_it_agrees_with_the_robotics_toolbox_panda():
+    """Against Corke's Robotics Toolbox for Python (tests/support/make_rtb_panda_reference.py
+    wrote its values): the flange by its DH model and by Franka's URDF, its gravity load and
+    its inertia matrix (the toolbox's dynamic parameters are Gaz et al.'s too)."""
+    import json
+
+    reference = json.loads((Path(__file__).parent / "rtb_panda_reference.json").read_text())
+    model = ArmModel(model_file=MODEL, flange_frame="flange", X_FC=RigidTransform())
+    for i, q in enumerate(np.array(reference["q"])):
+        X = model.X_WC(q).GetAsMatrix4()
+        np.testing.assert_allclose(X, reference["flange_by_dh"][i], rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(X, reference["flange_by_urdf"][i], rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(model.gravity_torques(q), reference["gravity_load"][i],
+                                   rtol=0.0, atol=1e-10)
+        np.testing.assert_allclose(model.mass_matrix(q), reference["inertia"][i],
+                                   rtol=0.0, atol=1e-12)
