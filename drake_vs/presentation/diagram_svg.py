@@ -116,22 +116,26 @@ def diagram_variants() -> dict[str, tuple[str, str]]:
     }
 
 
-def method_diagram(method: str, estimator: str = "auto", *, arm: bool = False,
+def method_diagram(method: str, estimator: str = "auto", *, arm: bool | ArmConfig = False,
                    rendered: bool = False) -> Diagram:
     """The servo loop of one method and estimator, as ``drake-vs run`` builds it; with
-    ``arm``, the camera on the PUMA 560 (``--set '{arm: {}}'``); with ``rendered``, the
-    rendered camera and its dot tracker (``--set '{sensor: {rendered: true}}'``)."""
+    ``arm``, the camera on that arm (True: the PUMA 560, ``--set '{arm: {}}'``); with
+    ``rendered``, the rendered camera and its dot tracker
+    (``--set '{sensor: {rendered: true}}'``)."""
     scenario = Scenario(method=method, estimator=estimator)
     if arm:
-        scenario = dc.replace(scenario, arm=ArmConfig(), task="optical-axis-rotation")
+        scenario = dc.replace(scenario, arm=arm if isinstance(arm, ArmConfig) else ArmConfig(),
+                              task="optical-axis-rotation")
     if rendered:
         scenario = dc.replace(scenario, sensor=Sensor(rendered=True))
     return make_diagram(scenario=scenario).diagram
 
 
-# The arm loop's and the rendered camera's diagrams: file stem → method, on its default
-# estimator.
-ARM_DIAGRAMS = {"shortest-path-arm": "shortest-path"}
+# The arm loops' and the rendered camera's diagrams: file stem → method, on its default
+# estimator (and the arm: the PUMA 560, or the Panda with dynamics).
+ARM_DIAGRAMS = {"shortest-path-arm": "shortest-path",
+                "shortest-path-panda-dynamics": "shortest-path"}
+ARMS = {"shortest-path-panda-dynamics": lambda: ArmConfig(model="panda", dynamics=True)}
 RENDERED_DIAGRAMS = {"shortest-path-rendered": "shortest-path"}
 
 
@@ -141,7 +145,8 @@ def _all_diagrams() -> dict[str, Callable[[], Diagram]]:
     diagrams: dict[str, Callable[[], Diagram]] = {
         stem: functools.partial(method_diagram, method, estimator)
         for stem, (method, estimator) in diagram_variants().items()}
-    diagrams |= {stem: functools.partial(method_diagram, method, arm=True)
+    diagrams |= {stem: functools.partial(method_diagram, method,
+                                         arm=ARMS[stem]() if stem in ARMS else True)
                  for stem, method in ARM_DIAGRAMS.items()}
     diagrams |= {stem: functools.partial(method_diagram, method, rendered=True)
                  for stem, method in RENDERED_DIAGRAMS.items()}
