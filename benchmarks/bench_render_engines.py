@@ -7,8 +7,9 @@ Each case runs in a fresh process (Mesa's software rasteriser, llvmpipe, reads i
 count ``LP_NUM_THREADS`` when it loads), renders the target scene of
 drake_vs.rendering.scene through ``TargetView`` (SceneGraph, RgbdSensor, colour only, as the
 servo loop does) from poses along a general-motion start, and prints the median ms per frame.
-Drake's ``RenderEngineGl`` is tried too: on Linux it needs an X display (Drake issue 21050),
-so without one it reports why it cannot render rather than a time.
+Drake's ``RenderEngineGl`` is tried too: on Linux it opens its OpenGL context through an X
+display (Drake's troubleshooting page, "gl-init"), so without one it reports why it cannot
+render rather than a time.
 """
 
 import argparse

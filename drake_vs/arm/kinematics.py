@@ -9,8 +9,13 @@ from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSys
 
 from drake_vs.arm.mapping import damped_least_squares, differential_ik, dik_parameters
 from drake_vs.arm.model import ArmModel
-from drake_vs.arm.redundancy import gradient_projection, joint_limit_task, large_projection
-from drake_vs.config.arm import SECONDARY_TASKS
+from drake_vs.arm.redundancy import (
+    gradient_projection,
+    joint_limit_task,
+    large_projection,
+    row_space_complement,
+)
+from drake_vs.config.arm import SECONDARY_TASKS, ArmConfig
 from drake_vs.plant.kinematics import pose_state, state_prerequisites
 from drake_vs.plant.trial_stages import TrialStages
 
@@ -48,14 +53,27 @@ class JointVelocityMapping:
         J = self._model.camera_jacobian(q)
         if self._dik is not None:
             return differential_ik(q, J, V_C, self._dik)
-        q_dot = damped_least_squares(J, V_C, **self._dls)
         if self._secondary_task == "none":
-            return q_dot
+            return damped_least_squares(J, V_C, **self._dls)
+        svd = np.linalg.svd(J, full_matrices=False)  # one SVD for DLS and the projector
+        q_dot = damped_least_squares(J, V_C, svd=svd, **self._dls)
+        P = row_space_complement(svd[2])
         z = joint_limit_task(q, self._model.position_lower, self._model.position_upper,
                              **self._joint_limit_task)
         if self._secondary_task == "gradient-projection":
-            return gradient_projection(J, q_dot, z)
-        return large_projection(J, V_C, q_dot, z, **self._switch)
+            return gradient_projection(J, q_dot, z, P=P)
+        return large_projection(J, V_C, q_dot, z, P=P, **self._switch)
+
+
+def mapping_arguments(config: ArmConfig) -> dict:
+    """JointVelocityMapping's (and ArmKinematics's) keyword arguments from an ArmConfig."""
+    return {"mapping": config.mapping, "dls_max_damping": config.dls_max_damping,
+            "dls_singular_value_threshold": config.dls_singular_value_threshold,
+            "dik_time_step_s": config.dik_time_step_s, "secondary_task": config.secondary_task,
+            "joint_limit_activation": config.joint_limit_activation,
+            "joint_limit_smoothing": config.joint_limit_smoothing,
+            "secondary_task_gain": config.secondary_task_gain,
+            "large_projection_switch": tuple(config.large_projection_switch)}
 
 
 class ArmKinematics(LeafSystem):
@@ -74,35 +92,22 @@ class ArmKinematics(LeafSystem):
     Args:
         model: the arm's kinematic model (its internal context is this system's scratch).
         q_initial: the default initial joint positions.
-        mapping: "dls" or "dik" (see drake_vs.arm.mapping).
-        dls_max_damping, dls_singular_value_threshold: the DLS damping (μ_max, σ₀).
-        dik_time_step_s: the DIK position-limit time step.
-        secondary_task: "none", "gradient-projection" or "large-projection" (DLS only; see
-            drake_vs.arm.redundancy).
-        joint_limit_activation, joint_limit_smoothing, secondary_task_gain: the joint-limit
-            task's ρ, ρ₁ and gain (1/s).
-        large_projection_switch: the [low, high] norms of V_C of the large projection's
-            hand-over to the classical projector.
+        mapping: JointVelocityMapping's keyword arguments: ``mapping`` ("dls" or "dik", see
+            drake_vs.arm.mapping); ``dls_max_damping`` and ``dls_singular_value_threshold``
+            (the DLS damping μ_max, σ₀); ``dik_time_step_s`` (the DIK position-limit time
+            step); ``secondary_task`` ("none", "gradient-projection" or "large-projection",
+            DLS only, drake_vs.arm.redundancy) with ``joint_limit_activation``,
+            ``joint_limit_smoothing``, ``secondary_task_gain`` (the joint-limit task's ρ, ρ₁
+            and gain, 1/s) and ``large_projection_switch`` (the [low, high] norms of V_C of
+            the large projection's hand-over to the classical projector).
     """
 
-    def __init__(self, *, model: ArmModel, q_initial: np.ndarray, mapping: str = "dls",
-                 dls_max_damping: float = 0.05, dls_singular_value_threshold: float = 0.05,
-                 dik_time_step_s: float = 0.01, secondary_task: str = "none",
-                 joint_limit_activation: float = 0.1, joint_limit_smoothing: float = 0.3,
-                 secondary_task_gain: float = 2.0,
-                 large_projection_switch: tuple[float, float] = (1e-3, 1e-2)) -> None:
+    def __init__(self, *, model: ArmModel, q_initial: np.ndarray, **mapping) -> None:
         super().__init__()
         self.trial_stages = TrialStages()  # as CameraKinematics's
         self._model = model
         n = model.num_joints
-        self._mapping = JointVelocityMapping(
-            model=model, mapping=mapping, dls_max_damping=dls_max_damping,
-            dls_singular_value_threshold=dls_singular_value_threshold,
-            dik_time_step_s=dik_time_step_s, secondary_task=secondary_task,
-            joint_limit_activation=joint_limit_activation,
-            joint_limit_smoothing=joint_limit_smoothing,
-            secondary_task_gain=secondary_task_gain,
-            large_projection_switch=large_projection_switch)
+        self._mapping = JointVelocityMapping(model=model, **mapping)
         state_index = self.DeclareContinuousState(BasicVector(np.asarray(q_initial, float)))
         self._V_C = self.DeclareVectorInputPort("V_C", 6)
         self.DeclareAbstractOutputPort(
@@ -122,6 +127,10 @@ class ArmKinematics(LeafSystem):
     def joint_velocities(self, q: np.ndarray, V_C: np.ndarray) -> np.ndarray:
         """q̇ for the twist V_C at q (the mapping this system integrates)."""
         return self._mapping(q, V_C)
+
+    def set_joint_state(self, context, q: np.ndarray) -> None:
+        """Put the joints at q in this system's ``context``."""
+        context.SetContinuousState(q)
 
     def _q(self, context) -> np.ndarray:
         return context.get_continuous_state_vector().CopyToVector()

@@ -35,14 +35,18 @@ def adaptive_damping(sigma_min: float, threshold: float, max_damping: float) -> 
 
 
 def damped_least_squares(J: np.ndarray, V_C: np.ndarray, *, max_damping: float,
-                         threshold: float, singular_tolerance: float = 1e-9) -> np.ndarray:
+                         threshold: float, singular_tolerance: float = 1e-9,
+                         svd: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                         ) -> np.ndarray:
     """q̇ from V_C by damped least squares with adaptive damping (module docstring).
+
+    ``svd``: J's thin SVD (U, σ, Vᵀ), when the caller has it already.
 
     Raises:
         DegenerateGeometryError: ("singular") when there is no damping and σ_min of J is
             below ``singular_tolerance``: the exact inverse is undefined.
     """
-    U, sigma, Vt = np.linalg.svd(J, full_matrices=False)
+    U, sigma, Vt = svd if svd is not None else np.linalg.svd(J, full_matrices=False)
     sigma_min = float(sigma[-1])
     damping = adaptive_damping(sigma_min, threshold, max_damping)
     if damping == 0.0 and sigma_min < singular_tolerance:

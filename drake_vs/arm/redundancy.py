@@ -34,10 +34,13 @@ def null_space_projector(J: np.ndarray) -> np.ndarray:
     Args:
         J: (m, n) the Jacobian.
     """
-    m, n = J.shape
-    _, _, Vt = np.linalg.svd(J)
-    V1 = Vt[:min(m, n)].T
-    return np.eye(n) - V1 @ V1.T
+    return row_space_complement(np.linalg.svd(J, full_matrices=False)[2])
+
+
+def row_space_complement(Vt: np.ndarray) -> np.ndarray:
+    """I − V₁V₁ᵀ from V₁ᵀ = ``Vt``, the rows of a thin SVD's right factor (k × n, k =
+    min(m, n)): ``null_space_projector`` from an SVD already computed."""
+    return np.eye(Vt.shape[1]) - Vt.T @ Vt
 
 
 def joint_limit_task(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, *,
@@ -68,7 +71,8 @@ def joint_limit_task(q: np.ndarray, lower: np.ndarray, upper: np.ndarray, *,
     return -gain * beyond * smooth_step(np.abs(beyond) / (smoothing * margin))
 
 
-def gradient_projection(J: np.ndarray, q_dot_main: np.ndarray, z: np.ndarray) -> np.ndarray:
+def gradient_projection(J: np.ndarray, q_dot_main: np.ndarray, z: np.ndarray, *,
+                        P: np.ndarray | None = None) -> np.ndarray:
     """q̇ = q̇_main + P z (Liégeois 1977), P = ``null_space_projector(J)``: with J of full
     row rank, J q̇ = J q̇_main exactly.
 
@@ -76,8 +80,9 @@ def gradient_projection(J: np.ndarray, q_dot_main: np.ndarray, z: np.ndarray) ->
         J: (m, n) the camera Jacobian.
         q_dot_main: (n,) the main task's joint velocity (rad/s).
         z: (n,) the secondary task's joint velocity (rad/s).
+        P: J's null-space projector, when the caller has it already.
     """
-    return q_dot_main + null_space_projector(J) @ z
+    return q_dot_main + (null_space_projector(J) if P is None else P) @ z
 
 
 def twist_norm_switch(norm: float, low: float, high: float) -> float:
@@ -87,7 +92,7 @@ def twist_norm_switch(norm: float, low: float, high: float) -> float:
 
 def large_projection(J: np.ndarray, V_C: np.ndarray, q_dot_main: np.ndarray,
                      z: np.ndarray, *, switch_low: float = 1e-3,
-                     switch_high: float = 1e-2) -> np.ndarray:
+                     switch_high: float = 1e-2, P: np.ndarray | None = None) -> np.ndarray:
     """q̇ = q̇_main + P_lambda z, Marey and Chaumette's large projection operator on ‖V_C‖.
 
     With J_V = V_Cᵀ J / ‖V_C‖ (1 × n), the projector P_V = I − J_Vᵀ J_V / (J_V J_Vᵀ) (rank
@@ -106,8 +111,9 @@ def large_projection(J: np.ndarray, V_C: np.ndarray, q_dot_main: np.ndarray,
         V_C: (6,) the commanded camera twist [v; ω], in C.
         q_dot_main, z: (n,) the main and secondary joint velocities (rad/s).
         switch_low, switch_high: the thresholds of ‖V_C‖ (mixed units, as V_C's norm).
+        P: J's null-space projector, when the caller has it already.
     """
-    P = null_space_projector(J)
+    P = null_space_projector(J) if P is None else P
     norm = float(np.linalg.norm(V_C))
     lam = twist_norm_switch(norm, switch_low, switch_high) if norm > 0.0 else 0.0
     if lam == 0.0:

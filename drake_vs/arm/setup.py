@@ -124,10 +124,12 @@ def gravity_overload(model: ArmModel, q: np.ndarray) -> str | None:
     """Which joint cannot hold the arm still at q against gravity within its torque limit, in
     words; None if every joint can."""
     needed = np.abs(model.gravity_torques(q))
-    for i in np.flatnonzero(needed > model.torque_upper):
-        return (f"{model.joint_names[i]} needs {needed[i]:.3g} N·m to hold the arm against "
-                f"gravity, beyond its {model.torque_upper[i]:.3g} N·m limit")
-    return None
+    over = np.flatnonzero(needed > model.torque_upper)
+    if len(over) == 0:
+        return None
+    i = over[0]
+    return (f"{model.joint_names[i]} needs {needed[i]:.3g} N·m to hold the arm against "
+            f"gravity, beyond its {model.torque_upper[i]:.3g} N·m limit")
 
 
 def place_arm(config: ArmConfig, *, X_WD: RigidTransform) -> ArmPlacement:

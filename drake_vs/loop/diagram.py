@@ -17,7 +17,7 @@ from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from drake_vs import registry
 from drake_vs.arm.dynamics import ArmDynamics
-from drake_vs.arm.kinematics import ArmKinematics, JointVelocityMapping
+from drake_vs.arm.kinematics import ArmKinematics, JointVelocityMapping, mapping_arguments
 from drake_vs.arm.setup import ArmPlacement, ArmSetupError, place_arm
 from drake_vs.config.scenario import Scenario
 from drake_vs.config.tasks import initial_pose
@@ -87,12 +87,8 @@ class ServoLoop:
         context = self.kinematics.GetMyMutableContextFromRoot(root_context)
         if self.arm is None:
             self.kinematics.set_pose(context, start.X_WC_initial)
-        elif start.q_initial is None:
-            pass
-        elif isinstance(self.kinematics, ArmDynamics):
-            self.kinematics.set_joint_state(context, start.q_initial)  # at rest
-        else:
-            context.SetContinuousState(start.q_initial)
+        elif start.q_initial is not None:
+            self.kinematics.set_joint_state(context, start.q_initial)  # (with dynamics, at rest)
 
     def prime_sensor(self, root_context, scenario: Scenario) -> None:
         """Fill the frame holds and delay lines with the image at the initial time, as if
@@ -188,13 +184,7 @@ def _add_kinematics(builder: DiagramBuilder, scenario: Scenario, X_WD: RigidTran
     placement = arm_placement_for(scenario)
     q_initial, _ = placement.initial_configuration(X_WC_initial)
     arm = scenario.arm
-    mapping = {"mapping": arm.mapping, "dls_max_damping": arm.dls_max_damping,
-               "dls_singular_value_threshold": arm.dls_singular_value_threshold,
-               "dik_time_step_s": arm.dik_time_step_s, "secondary_task": arm.secondary_task,
-               "joint_limit_activation": arm.joint_limit_activation,
-               "joint_limit_smoothing": arm.joint_limit_smoothing,
-               "secondary_task_gain": arm.secondary_task_gain,
-               "large_projection_switch": tuple(arm.large_projection_switch)}
+    mapping = mapping_arguments(arm)
     q_initial = q_initial if q_initial is not None else placement.q_goal
     if arm.dynamics:
         dynamics = builder.AddNamedSystem("arm_dynamics", ArmDynamics(

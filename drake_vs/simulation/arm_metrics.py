@@ -42,9 +42,8 @@ def arm_run_metrics(model: ArmModel, limit_reached_margin: float, t: np.ndarray,
                        if moved.any() else (np.zeros(1), np.zeros(1)))
     dynamics = {}
     if moved.any():
-        error = np.einsum("kij,kj->ki", jacobians[moved], q_dot[moved]) - V_C[moved]
         dynamics["max_settled_tracking_error_fraction"] = settled_tracking_error_fraction(
-            t[moved], np.linalg.norm(error, axis=1), V_C[moved], settle_s)
+            t[moved], np.hypot(linear, angular), V_C[moved], settle_s)
     if "joint_torques" in logs and moved.any():
         requested, applied = logs["requested_joint_torques"], logs["joint_torques"]
         over, fraction = torque_over_limit(requested[moved], model.torque_upper)

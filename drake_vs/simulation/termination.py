@@ -72,8 +72,7 @@ class Termination:
         # Joint limits end a run only under an unconstrained mapping (DLS); differential IK
         # keeps q within them up to the integrator's error.
         self._q_port = (loop.kinematics.GetOutputPort("joint_positions")
-                        if loop.arm is not None and (scenario.arm.mapping == "dls"
-                                                     or scenario.arm.dynamics) else None)
+                        if loop.arm is not None else None)
         self._limits_end_runs = loop.arm is not None and scenario.arm.mapping == "dls"
         self._kinematics = loop.kinematics
         self._trial_stages = loop.kinematics.trial_stages

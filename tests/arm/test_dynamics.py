@@ -96,9 +96,11 @@ def test_torques_that_bind_are_clamped_and_counted():
     requested = np.abs(result.requested_joint_torques)
     assert np.all(np.abs(result.joint_torques) <= np.array(limits) + 1e-9)
     assert metrics.max_torque_fraction == pytest.approx(np.max(requested / limits))
-    if metrics.max_torque_fraction > 1:
-        assert metrics.torque_saturated_fraction > 0
-        assert metrics.max_torque_over_limit_Nm > 0
+    # At K_v = 400 the arm's start, at rest under the law's first twist, asks for more.
+    assert metrics.max_torque_fraction > 1
+    assert metrics.torque_saturated_fraction > 0
+    assert metrics.max_torque_over_limit_Nm == pytest.approx(
+        np.max(requested - np.array(limits)))
 
 
 def test_the_saturation_metrics_on_a_hand_made_log():
