@@ -207,7 +207,8 @@ def test_the_task_is_continuous_at_its_edges(edge):
 
 def test_arm_kinematics_adds_the_projected_task(panda, rng):
     """ArmKinematics's q̇: DLS alone with "none"; with gradient projection, the exact inverse
-    plus the null-space component of the joint-limit task, computed here with scipy."""
+    plus the null-space component of the joint-limit task, computed here with scipy; with the
+    large projection, the exact inverse plus the task less its component along Jᵀ V_C."""
     q = np.radians([0.0, -45.0, 0.0, -135.0, 0.0, 200.0, 150.0])  # joints 6 and 7 beyond
     V_C = rng.normal(size=6)
     J = panda.camera_jacobian(q)
@@ -215,8 +216,10 @@ def test_arm_kinematics_adds_the_projected_task(panda, rng):
     z = joint_limit_task(q, panda.position_lower, panda.position_upper)
     assert np.count_nonzero(z) == 2
     n = scipy.linalg.null_space(J)[:, 0]
+    g = J.T @ V_C  # ‖V_C‖ > 1e-2: the large projection fully switched, z less its g part
     expected = {"none": exact_inverse(J, V_C),
-                "gradient-projection": exact_inverse(J, V_C) + n * (n @ z)}
+                "gradient-projection": exact_inverse(J, V_C) + n * (n @ z),
+                "large-projection": exact_inverse(J, V_C) + z - g * (g @ z) / (g @ g)}
     for task, q_dot in expected.items():
         system = ArmKinematics(model=panda, q_initial=q, secondary_task=task)
         context = system.CreateDefaultContext()
