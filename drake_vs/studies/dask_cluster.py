@@ -18,7 +18,7 @@ from collections.abc import Callable
 from concurrent.futures import CancelledError
 
 import dask
-from dask.distributed import Client, LocalCluster, WorkerPlugin, wait
+from dask.distributed import Client, LocalCluster, WorkerPlugin
 from dask.utils import parse_bytes
 from distributed.comm import registry
 from distributed.comm.addressing import parse_host_port
@@ -33,6 +33,7 @@ from drake_vs.studies.watchdog import (
     StallPolicy,
     StudyStoppedError,
     Watchdog,
+    each_finished,
 )
 
 # A LocalCluster worker's memory policy: never spill (a run's result is a small record, there
@@ -46,6 +47,19 @@ MEMORY_POLICY = {
     "distributed.worker.memory.terminate": 0.95,
 }
 
+# A LocalCluster's processes (scheduler and workers) wake as seldom as their work allows.
+# Dask's defaults wake every worker's event loop 50 times a second (the tick that measures
+# its latency) and its statistical profiler 100 times a second (for the dashboard, which a
+# LocalCluster here does not serve). Each wake takes the GIL from the run under way, which
+# pydrake hands back and forth at every call into a Python system: with the defaults a
+# run took about a third longer in a worker than alone (benchmarks/bench_throughput.py).
+QUIET_PROCESSES = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
+# Every setting a LocalCluster of a study starts with.
+LOCAL_CLUSTER_CONFIG = MEMORY_POLICY | QUIET_PROCESSES
 
 ADDRESS_FORMS = "tcp://host:port, tls://host:port, host:port or inproc://..."
 
@@ -153,9 +167,9 @@ class IgnoreInterrupts(WorkerPlugin):
 
 
 def connect(config: DaskConfig) -> Client:
-    """A Dask client: to ``config.scheduler``, or to a new LocalCluster (MEMORY_POLICY)
-    whose processes never see Ctrl-C (the study closes the cluster on one; one during the
-    cluster's start takes effect once it has started, and closes it).
+    """A Dask client: to ``config.scheduler``, or to a new LocalCluster
+    (LOCAL_CLUSTER_CONFIG) whose processes never see Ctrl-C (the study closes the cluster on
+    one; one during the cluster's start takes effect once it has started, and closes it).
 
     Raises:
         ConfigError: for an invalid config, or a scheduler that does not answer in time.
@@ -184,12 +198,12 @@ def _local_client(config: DaskConfig, timeout: str) -> Client:
         # dask.config.set would not last: a nanny's copy of the configuration shares its
         # nested dicts with this process's, which the set restores on leaving.) The HTTP
         # server takes a free port: a busy 8787 would add a warning on stderr.
-        with dask.config.set(MEMORY_POLICY), ctrl_c_held(starts_processes=True):
+        with dask.config.set(LOCAL_CLUSTER_CONFIG), ctrl_c_held(starts_processes=True):
             cluster = LocalCluster(n_workers=config.workers or os.cpu_count() or 1,
                                    threads_per_worker=1, processes=True, host="127.0.0.1",
                                    dashboard_address=None, silence_logs=logging.ERROR,
                                    memory_limit=config.worker_memory_limit,
-                                   config=dict(MEMORY_POLICY),
+                                   config=dict(LOCAL_CLUSTER_CONFIG),
                                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
             client = Client(cluster, timeout=timeout)
             client.register_plugin(IgnoreInterrupts())
@@ -265,18 +279,11 @@ class DaskExecutor:
             client = client or connect(self.config)
             watchdog = Watchdog(self.config.stall(), diagnose=lambda: dask_diagnosis(
                 client, self.config), **({"warn": self.warn} if self.warn else {}))
-            pending = set(client.map(run_batch, work, pure=False))
-            while pending:
-                try:
-                    done = wait(pending, timeout=watchdog.timeout(),
-                                return_when="FIRST_COMPLETED").done
-                except TimeoutError:
-                    watchdog.check()
-                    continue
-                for future in done:
-                    pending.discard(future)
-                    watchdog.finished()
-                    on_batch(result(future))
+            futures = client.map(run_batch, work, pure=False)
+            pending = set(futures)
+            for future in each_finished(futures, watchdog):
+                pending.discard(future)
+                on_batch(result(future))
         except BaseException:
             if self.client is not None:  # the batches not finished are dropped
                 with ctrl_c_held():

@@ -16,7 +16,7 @@ import signal
 import socket
 import time
 from collections.abc import Callable, Iterable
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from pathlib import Path
@@ -40,6 +40,7 @@ from drake_vs.studies.watchdog import (
     StudyStoppedError,
     Watchdog,
     die_with_parent,
+    each_finished,
     watching,
 )
 
@@ -148,16 +149,10 @@ class ProcessPool:
         watchdog = Watchdog(self.stall, diagnose=lambda: pool_diagnosis(pool))
         try:
             with ctrl_c_held(starts_processes=True):  # workers never see Ctrl-C
-                pending = {pool.submit(run_batch, batch) for batch in work}
+                futures = [pool.submit(run_batch, batch) for batch in work]
             workers = list((getattr(pool, "_processes", None) or {}).values())
-            while pending:
-                done, pending = wait(pending, timeout=watchdog.timeout(),
-                                     return_when=FIRST_COMPLETED)
-                if not done:
-                    watchdog.check()
-                for future in done:
-                    watchdog.finished()
-                    on_batch(future.result())
+            for future in each_finished(futures, watchdog):
+                on_batch(future.result())
             pool.shutdown()  # a Ctrl-C while the workers end ends them at once
         except BrokenProcessPool:
             end_pool(pool)

@@ -13,11 +13,12 @@ import ctypes
 import dataclasses as dc
 import math
 import os
+import queue
 import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 
 from drake_vs.errors import ConfigError
 from drake_vs.interrupts import clear_stop, request_stop
@@ -116,6 +117,28 @@ class Watchdog:
                       if self.longest else "none has finished yet")
             self.warn(f"drake-vs: warning: no batch of runs has finished for "
                       f"{seconds(waited)} ({so_far}); {self.diagnose()}")
+
+
+def each_finished(futures: Iterable, watchdog: Watchdog) -> Iterator:
+    """``futures`` (of ``concurrent.futures`` or Dask), each once, as they finish, telling
+    ``watchdog`` of each; ``watchdog.check`` whenever a wait of its ``timeout()`` ends with
+    none. Each future reports itself to a queue when it finishes, so a wait costs the same
+    however many batches are pending (a ``wait`` on the pending set is linear in it)."""
+    finished: queue.SimpleQueue = queue.SimpleQueue()
+    count = 0
+    for future in futures:
+        future.add_done_callback(finished.put)
+        count += 1
+    for _ in range(count):
+        while True:
+            try:
+                future = finished.get(timeout=watchdog.timeout())
+            except queue.Empty:
+                watchdog.check()
+                continue
+            break
+        watchdog.finished()
+        yield future
 
 
 @contextlib.contextmanager

@@ -72,6 +72,28 @@ def test_a_restarted_worker_keeps_its_memory_policy():
     assert terminate == [0.95]
 
 
+def wakes(dask_server) -> dict:
+    """The periods (ms) of a Dask server's periodic callbacks, by name."""
+    return {name: callback.callback_time
+            for name, callback in dask_server.periodic_callbacks.items()}
+
+
+def test_a_local_cluster_wakes_seldom():
+    # Dask's defaults: a tick every 20 ms, the system monitor every 500 ms and, in a worker,
+    # its statistical profiler every 10 ms; each wake takes the GIL from a run.
+    client = connect(DaskConfig(workers=1))
+    try:
+        (worker,) = client.run(lambda dask_worker: wakes(dask_worker)).values()
+        scheduler = client.run_on_scheduler(lambda dask_scheduler: wakes(dask_scheduler))
+    finally:
+        close(client)
+    assert dask.config.get("distributed.worker.profile.enabled") is True  # not the default
+    assert "profile" not in worker and "profile-cycle" not in worker
+    for server in (worker, scheduler):
+        assert server["tick"] == 1000
+        assert server["monitor"] == 5000
+
+
 def test_a_killed_worker_loses_no_run(tmp_path):
     config = DaskConfig(workers=2, batch_size=2)
     client = connect(config)

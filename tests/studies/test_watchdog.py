@@ -6,6 +6,7 @@ import functools
 import os
 import signal
 import time
+from concurrent.futures import Future
 
 import psutil
 import pytest
@@ -16,7 +17,7 @@ from drake_vs.studies import executors
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor, connect
 from drake_vs.studies.executors import ProcessPool, run_specs
 from drake_vs.studies.specs import RunSpec, setup_text
-from drake_vs.studies.watchdog import StallPolicy, StudyStalledError, Watchdog
+from drake_vs.studies.watchdog import StallPolicy, StudyStalledError, Watchdog, each_finished
 
 BASE = setup_text(scenario_with(horizon_s=0.5, stop_at_convergence=False))
 
@@ -69,6 +70,30 @@ def test_no_warning_and_no_stop_wait_for_ever():
 def set_status(dask_worker, status: str) -> str:
     dask_worker.status = Status[status]
     return str(dask_worker.status)
+
+
+def test_each_future_comes_once_as_it_finishes_and_a_wait_with_none_checks():
+    futures = [Future() for _ in range(4)]
+    checks = []
+
+    class Counting(Watchdog):
+        def check(self) -> None:
+            checks.append(len(seen))
+            if len(checks) == 2:  # a wait with none finished: the others finish now
+                for index in (1, 0):
+                    futures[index].set_result(index)
+
+    watchdog = Counting(StallPolicy(warn_s=None, stop_s=0.05), diagnose=str)
+    futures[3].set_result(3)  # finished before the wait begins
+    seen = []
+    finishing = iter((2,))
+    for future in each_finished(futures, watchdog):
+        seen.append(future.result())
+        for index in finishing:  # one more finishes while the first is handled
+            futures[index].set_result(index)
+    assert seen == [3, 2, 1, 0]
+    assert checks == [2, 2]  # two waits of the timeout ended with none
+    assert watchdog.longest > 0
 
 
 def test_a_paused_dask_worker_is_named_then_the_study_goes_on(tmp_path):
