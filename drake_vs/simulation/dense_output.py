@@ -6,6 +6,8 @@ never rounded to a step (Gans et al. 2003's metrics; see ``drake_vs.simulation.m
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from drake_vs.plant.kinematics import camera_state_rate
@@ -13,7 +15,7 @@ from drake_vs.plant.kinematics import camera_state_rate
 
 def step_of(t: np.ndarray, time_s: float) -> int:
     """k such that ``time_s`` lies in the logged step [t[k-1], t[k]] (clamped to the log)."""
-    return int(np.clip(np.searchsorted(t, time_s), 1, len(t) - 1))
+    return min(max(int(np.searchsorted(t, time_s)), 1), len(t) - 1)
 
 
 def hermite(t: np.ndarray, x: np.ndarray, x_dot: np.ndarray, time_s: float) -> np.ndarray:
@@ -32,12 +34,19 @@ def hermite(t: np.ndarray, x: np.ndarray, x_dot: np.ndarray, time_s: float) -> n
             + (-2 * s**3 + 3 * s**2) * x[k] + (s**3 - s**2) * d1)
 
 
-def hermite_state(t: np.ndarray, state: np.ndarray, V_C: np.ndarray, time_s: float
-                  ) -> np.ndarray:
-    """The free camera's state [q_WC; p_WC] at ``time_s``: ``hermite`` on the bracketing
-    step, with the rates of the logged twist at its two ends."""
-    k = step_of(t, time_s)
-    rows = slice(k - 1, k + 1)
-    rates = np.array([camera_state_rate(x, v) for x, v in zip(state[rows], V_C[rows],
-                                                                strict=True)])
-    return hermite(t[rows], state[rows], rates, time_s)
+def hermite_state(t: np.ndarray, state: np.ndarray, V_C: np.ndarray
+                  ) -> Callable[[float], np.ndarray]:
+    """The free camera's state [q_WC; p_WC] at any time: ``hermite`` on the bracketing step,
+    with the rates of the logged twist at its two ends, computed once per step (a bisection
+    asks for many times within one step)."""
+    rates: dict[int, np.ndarray] = {}
+
+    def state_at(time_s: float) -> np.ndarray:
+        k = step_of(t, time_s)
+        rows = slice(k - 1, k + 1)
+        if k not in rates:
+            rates[k] = np.array([camera_state_rate(x, v) for x, v in zip(
+                state[rows], V_C[rows], strict=True)])
+        return hermite(t[rows], state[rows], rates[k], time_s)
+
+    return state_at

@@ -214,8 +214,7 @@ def _result(scenario: Scenario, loop: ServoLoop, start: Start, termination: Term
     image_points = project_many(camera, points_in_cameras(R_WC, p_WC, p_WP))
 
     if loop.arm is None:
-        def state_at(time_s: float) -> np.ndarray:
-            return hermite_state(t, state, logs["V_C"], time_s)
+        state_at = hermite_state(t, state, logs["V_C"])
     else:
         model = loop.arm.model
 
