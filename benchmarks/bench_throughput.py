@@ -25,7 +25,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from drake_vs.simulation.simulate import run, runner_for
-from drake_vs.studies import dask_cluster
+from drake_vs.studies import dask_cluster, dask_settings
 from drake_vs.studies.dask_cluster import DaskConfig, DaskExecutor
 from drake_vs.studies.domain import DomainStudy
 from drake_vs.studies.executors import InProcess, ProcessPool, run_specs
@@ -62,7 +62,7 @@ def runner_alone(specs: list) -> dict[str, float]:
 def dask_defaults() -> Iterator[None]:
     """LocalClusters started meanwhile keep Dask's own wakes (the study's memory policy only)."""
     quiet = dask_cluster.LOCAL_CLUSTER_CONFIG
-    dask_cluster.LOCAL_CLUSTER_CONFIG = dict(dask_cluster.MEMORY_POLICY)
+    dask_cluster.LOCAL_CLUSTER_CONFIG = dict(dask_settings.MEMORY_POLICY)
     try:
         yield
     finally:

@@ -27,6 +27,7 @@ from distributed.scheduler import KilledWorker
 from drake_vs.errors import ConfigError
 from drake_vs.interrupts import ctrl_c_held
 from drake_vs.studies.dask_logs import quiet_cancel_race, quiet_closed_scheduler
+from drake_vs.studies.dask_settings import LOCAL_CLUSTER_CONFIG
 from drake_vs.studies.executors import Job, Result, run_batch
 from drake_vs.studies.watchdog import (
     STALL_WARNING_S,
@@ -35,31 +36,6 @@ from drake_vs.studies.watchdog import (
     Watchdog,
     each_finished,
 )
-
-# A LocalCluster worker's memory policy: never spill (a run's result is a small record, there
-# is nothing worth writing to disk), never pause (a paused worker would hold its batch), and
-# its nanny restarts it only above this fraction of its memory limit, as a guard against a
-# runaway run; the batch it held then runs again.
-MEMORY_POLICY = {
-    "distributed.worker.memory.target": False,
-    "distributed.worker.memory.spill": False,
-    "distributed.worker.memory.pause": False,
-    "distributed.worker.memory.terminate": 0.95,
-}
-
-# A LocalCluster's processes (scheduler and workers) wake as seldom as their work allows.
-# Dask's defaults wake every worker's event loop 50 times a second (the tick that measures
-# its latency) and its statistical profiler 100 times a second (for the dashboard, which a
-# LocalCluster here does not serve). Each wake takes the GIL from the run under way, which
-# pydrake hands back and forth at every call into a Python system: with the defaults a
-# run took about a third longer in a worker than alone (benchmarks/bench_throughput.py).
-QUIET_PROCESSES = {
-    "distributed.worker.profile.enabled": False,
-    "distributed.admin.tick.interval": "1s",
-    "distributed.admin.system-monitor.interval": "5s",
-}
-# Every setting a LocalCluster of a study starts with.
-LOCAL_CLUSTER_CONFIG = MEMORY_POLICY | QUIET_PROCESSES
 
 ADDRESS_FORMS = "tcp://host:port, tls://host:port, host:port or inproc://..."
 
