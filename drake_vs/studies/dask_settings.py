@@ -20,7 +20,8 @@ MEMORY_POLICY = {
 # Dask's defaults wake each process's event loop 50 times a second (the tick that measures
 # its latency), the system monitor twice a second, and a worker's statistical profiler 100
 # times a second (for a dashboard, which a study's LocalCluster does not serve). With them a
-# run's simulation took longer in a worker than with these (benchmarks/bench_throughput.py).
+# run's simulation in one of two workers took 119–124 % of its time alone, against 106–113 %
+# with these (benchmarks/bench_throughput.py).
 QUIET_PROCESSES = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
