@@ -16,13 +16,18 @@ way (drake_vs.studies.watchdog.watching).
 
 What must not be cut short (a cluster's start or close, ending a pool, waiting for the
 rendering thread) runs in ``ctrl_c_held``: a Ctrl-C then takes effect as the block ends, so
-none is lost at any moment of a command (docs/command-line.md#exit-status-and-errors).
+none is lost at any moment of a command (docs/command-line.md#exit-status-and-errors). One
+that lands while the garbage collector runs a weakref callback or a ``__del__``, where
+Python can only ignore its ``KeyboardInterrupt``, is sent again (``no_ctrl_c_lost``).
 """
 
 from __future__ import annotations
 
+import _thread
 import contextlib
+import os
 import signal
+import sys
 import threading
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -165,3 +170,25 @@ def raise_if_stop_requested() -> None:
         if _stop_error is not None:
             raise _stop_error
         raise KeyboardInterrupt("the run was stopped by a Ctrl-C in the main thread")
+
+
+@contextlib.contextmanager
+def no_ctrl_c_lost() -> Iterator[None]:
+    """During the block, a Ctrl-C whose ``KeyboardInterrupt`` Python could only ignore (it
+    came while the main thread ran a weakref callback or a ``__del__``, and would print
+    "Exception ignored in ...") is sent again, from a new thread, so that it lands in the
+    code that runs next and stops the command."""
+    previous = sys.unraisablehook
+
+    def hook(unraisable) -> None:
+        if isinstance(unraisable.exc_value, KeyboardInterrupt) and _in_main_thread():
+            # (threading's start would wait for the thread, and the Ctrl-C land in the wait.)
+            _thread.start_new_thread(os.kill, (os.getpid(), signal.SIGINT))
+            return
+        previous(unraisable)
+
+    sys.unraisablehook = hook
+    try:
+        yield
+    finally:
+        sys.unraisablehook = previous

@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import time
+import weakref
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import psutil
 import pytest
 
 from drake_vs import cli
+from drake_vs.interrupts import no_ctrl_c_lost
 
 ROOT = Path(__file__).resolve().parents[1]
 AMOUNTS = ", ".join(str(amount) for amount in range(1, 61))
@@ -157,6 +159,32 @@ def test_an_error_without_an_interrupt_is_not_called_one(monkeypatch, capsys):
     monkeypatch.setitem(cli.COMMANDS, "laws", command)
     assert cli.main(["laws"]) == 2
     assert capsys.readouterr().err.splitlines() == ["drake-vs: error: no such file"]
+
+
+class Collected:
+    """An object whose weakref callback receives a Ctrl-C (as one may, while the garbage
+    collector runs it: a figure's artists, say)."""
+
+
+def test_a_ctrl_c_that_lands_in_a_weakref_callback_still_stops(capsys):
+    def callback(_reference) -> None:
+        signal.raise_signal(signal.SIGINT)  # its KeyboardInterrupt can only be ignored here
+
+    thing = Collected()
+    reference = weakref.ref(thing, callback)
+    # Python's own handler (a test before may have left Ctrl-C ignored, as a command that
+    # was interrupted leaves it).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt), no_ctrl_c_lost():
+            del thing
+            deadline = time.monotonic() + 60  # a guard: the Ctrl-C sent again ends the wait
+            while time.monotonic() < deadline:
+                time.sleep(0.01)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert reference() is None
+    assert "Exception ignored" not in capsys.readouterr().err
 
 
 def interrupted_run(tmp_path, *settings: str, delay_s: float) -> subprocess.CompletedProcess:

@@ -74,7 +74,9 @@ def one_line_warnings() -> Iterator[None]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (2 for bad input, 130 for Ctrl-C)."""
-    with one_line_warnings():
+    from drake_vs.interrupts import no_ctrl_c_lost
+
+    with one_line_warnings(), no_ctrl_c_lost():
         return _main(argv)
 
 
