@@ -250,20 +250,18 @@ class DaskExecutor:
         return self.config.batch_size
 
     def run(self, work: list[list[Job]], on_batch: Callable[[list[Result]], None]) -> None:
-        client, pending = self.client, set()
+        client, futures = self.client, []
         try:  # from the cluster's start: a Ctrl-C at any moment closes it
             client = client or connect(self.config)
             watchdog = Watchdog(self.config.stall(), diagnose=lambda: dask_diagnosis(
                 client, self.config), **({"warn": self.warn} if self.warn else {}))
             futures = client.map(run_batch, work, pure=False)
-            pending = set(futures)
             for future in each_finished(futures, watchdog):
-                pending.discard(future)
                 on_batch(result(future))
         except BaseException:
             if self.client is not None:  # the batches not finished are dropped
                 with ctrl_c_held():
-                    client.cancel(list(pending))
+                    client.cancel(futures)
             raise
         finally:
             if self.client is None and client is not None:

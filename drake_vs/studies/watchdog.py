@@ -124,19 +124,17 @@ def each_finished(futures: Iterable, watchdog: Watchdog) -> Iterator:
     ``watchdog`` of each; ``watchdog.check`` whenever a wait of its ``timeout()`` ends with
     none. Each future reports itself to a queue when it finishes, so a wait costs the same
     however many batches are pending (a ``wait`` on the pending set is linear in it)."""
+    futures = list(futures)
     finished: queue.SimpleQueue = queue.SimpleQueue()
-    count = 0
     for future in futures:
         future.add_done_callback(finished.put)
-        count += 1
-    for _ in range(count):
+    for _ in futures:
         while True:
             try:
                 future = finished.get(timeout=watchdog.timeout())
+                break
             except queue.Empty:
                 watchdog.check()
-                continue
-            break
         watchdog.finished()
         yield future
 
